@@ -1,0 +1,22 @@
+//! FMI 2.0 model-description data: the variable table every FMU of this project dispatches on,
+//! the SI unit definitions, the `modelDescription.xml` writer and parser, and the GUID derived
+//! from the description's content.
+//!
+//! Pure data, no `unsafe`. The same [`ModelDescription`] value is (a) what an FMU crate builds
+//! from its static table, (b) what the packager writes to `modelDescription.xml`, and (c) what the
+//! master parses back from any third-party FMU.
+#![forbid(unsafe_code)]
+
+pub mod types;
+pub mod units;
+pub mod write;
+pub mod parse;
+pub mod guid;
+pub mod builder;
+
+pub use types::*;
+pub use units::{UnitDef, DisplayUnit, BaseUnit, unit_def};
+pub use guid::guid_of;
+pub use builder::{Builder, VarMut};
+pub use write::to_xml;
+pub use parse::{from_xml, ParseError};

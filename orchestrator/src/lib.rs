@@ -1,0 +1,1 @@
+//! The Rust co-simulation master.
