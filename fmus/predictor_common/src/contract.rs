@@ -1,0 +1,401 @@
+//! The generic predictor FMU: the contract's variable table, sampling, ready flag and
+//! pass-through, around a [`Predictor`] that only maps a history window to a prediction.
+
+use crate::history::History;
+use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
+use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+
+/// Real value references of the contract (identical in every predictor FMU).
+pub mod vr {
+    /// Input: barge heave [m].
+    pub const HEAVE: u32 = 0;
+    /// Input: barge pitch [rad].
+    pub const PITCH: u32 = 1;
+    /// Parameter: prediction horizon [s].
+    pub const HORIZON: u32 = 2;
+    /// Parameter: sampling period of the inputs [s].
+    pub const SAMPLE_PERIOD: u32 = 3;
+    /// Output: predicted heave [m].
+    pub const HEAVE_PRED: u32 = 4;
+    /// Output: predicted pitch [rad].
+    pub const PITCH_PRED: u32 = 5;
+    /// First value reference of the predictor-specific Real parameters.
+    pub const FIRST_EXTRA: u32 = 6;
+    /// Boolean output: enough history held.
+    pub const READY: u32 = 0;
+}
+
+/// Largest horizon the contract allows [s].
+pub const MAX_HORIZON_S: f64 = 5.0;
+/// Default horizon [s]: the paper's best prediction time (Sect. 4.3).
+pub const DEFAULT_HORIZON_S: f64 = 3.0;
+/// Default sampling period [s]: the paper's data rate (Sect. 2.3).
+pub const DEFAULT_SAMPLE_PERIOD_S: f64 = 0.1;
+
+/// A predictor-specific Real parameter (fixed variability).
+#[derive(Debug, Clone, Copy)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    /// SI unit, or "" for a dimensionless parameter.
+    pub unit: &'static str,
+    pub start: f64,
+    pub min: f64,
+    pub max: f64,
+    pub description: &'static str,
+}
+
+/// Parameter values seen at `exit_initialization`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Prediction horizon [s], validated to 0..=5.
+    pub horizon_s: f64,
+    /// Sampling period [s], validated > 0.
+    pub sample_period_s: f64,
+    /// Values of [`Predictor::extra_parameters`], in declaration order.
+    pub extra: Vec<f64>,
+}
+
+/// What a predictor implements: everything else (sampling, ready, FMI) is generic.
+pub trait Predictor: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// FMI modelIdentifier (= crate name).
+    const MODEL_IDENTIFIER: &'static str;
+    /// One-line description for modelDescription.xml.
+    const DESCRIPTION: &'static str;
+    /// Predictor-specific Real parameters (value references from [`vr::FIRST_EXTRA`]).
+    fn extra_parameters() -> Vec<ParamSpec> {
+        Vec::new()
+    }
+    /// Load resources (coefficients, weights) at instantiation.
+    fn load(ctx: &InstantiateContext) -> Result<Self, ModelError>;
+    /// Validate the parameters and precompute (e.g. Wiener weights for the horizon).
+    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError>;
+    /// Samples needed before `predict` may be called (also the history kept).
+    fn history_len(&self) -> usize;
+    /// Called for every sample, before `predict` (streaming predictors update state here).
+    fn on_sample(&mut self, _sample: [f64; 2]) {}
+    /// Predict `[heave_m, pitch_rad]` at `t_s + horizon_s` from `window` (oldest first, the
+    /// last element is the sample at t_s, `window.len() == history_len()`).
+    fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError>;
+}
+
+/// The variable table of predictor `P` (the contract head plus its extra parameters).
+pub fn describe<P: Predictor>() -> ModelDescription {
+    let mut b = Builder::new(P::MODEL_IDENTIFIER, P::DESCRIPTION);
+    b.default_experiment(0.0, 100.0, 0.005);
+    b.real(
+        vr::HEAVE,
+        "heave",
+        Causality::Input,
+        Variability::Continuous,
+    )
+    .unit("m")
+    .start(0.0)
+    .describe("Barge heave, sampled at t0 + n*sample_period");
+    b.real(
+        vr::PITCH,
+        "pitch",
+        Causality::Input,
+        Variability::Continuous,
+    )
+    .unit("rad")
+    .display_unit("deg")
+    .start(0.0)
+    .describe("Barge pitch, sampled at t0 + n*sample_period");
+    b.real(
+        vr::HORIZON,
+        "horizon",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .unit("s")
+    .start(DEFAULT_HORIZON_S)
+    .min(0.0)
+    .max(MAX_HORIZON_S)
+    .describe("Prediction horizon: outputs are the motion predicted for t_s + horizon");
+    b.real(
+        vr::SAMPLE_PERIOD,
+        "sample_period",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .unit("s")
+    .start(DEFAULT_SAMPLE_PERIOD_S)
+    .min(1e-3)
+    .describe("Sampling period of the inputs, independent of the communication step");
+    b.real(
+        vr::HEAVE_PRED,
+        "heave_pred",
+        Causality::Output,
+        Variability::Discrete,
+    )
+    .unit("m")
+    .start(0.0)
+    .depends_on(&[])
+    .describe("Predicted heave at t_s + horizon (last sample while ready is false)");
+    b.real(
+        vr::PITCH_PRED,
+        "pitch_pred",
+        Causality::Output,
+        Variability::Discrete,
+    )
+    .unit("rad")
+    .display_unit("deg")
+    .start(0.0)
+    .depends_on(&[])
+    .describe("Predicted pitch at t_s + horizon (last sample while ready is false)");
+    for (i, p) in P::extra_parameters().iter().enumerate() {
+        let v = b
+            .real(
+                vr::FIRST_EXTRA + i as u32,
+                p.name,
+                Causality::Parameter,
+                Variability::Fixed,
+            )
+            .start(p.start)
+            .min(p.min)
+            .max(p.max)
+            .describe(p.description);
+        if !p.unit.is_empty() {
+            v.unit(p.unit);
+        }
+    }
+    b.boolean(vr::READY, "ready", Causality::Output, Variability::Discrete)
+        .start_bool(false)
+        .depends_on(&[])
+        .describe("True once enough history is held; before that the outputs pass the last sample through");
+    b.finish()
+}
+
+/// The FMU model of predictor `P`: implements [`fmi2_export::Model`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PredictorFmu<P> {
+    /// The predictor itself.
+    pub predictor: P,
+    history: History,
+    t0_s: f64,
+    sample_period_s: f64,
+    horizon_s: f64,
+    /// Index of the next sample instant t0 + n*sample_period.
+    next_sample: u64,
+}
+
+impl<P: Predictor> PredictorFmu<P> {
+    /// Feed one sample and return `(prediction, ready)`, as the FMU does at a sample instant.
+    pub fn sample(&mut self, s: [f64; 2]) -> Result<([f64; 2], bool), ModelError> {
+        self.history.push(s);
+        self.predictor.on_sample(s);
+        let need = self.predictor.history_len();
+        if self.history.len() < need {
+            return Ok((s, false));
+        }
+        if self.horizon_s == 0.0 {
+            // The contract: horizon 0 is the current sample, whatever the predictor.
+            return Ok((s, true));
+        }
+        let horizon = self.horizon_s;
+        let p = self.predictor.predict(self.history.as_slice(), horizon)?;
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(ModelError::Error(format!(
+                "{}: non-finite prediction {:?} at horizon {} s",
+                P::MODEL_IDENTIFIER,
+                p,
+                horizon
+            )));
+        }
+        Ok((p, true))
+    }
+}
+
+fn validate(values: &Values, n_extra: usize) -> Result<Config, ModelError> {
+    let horizon_s = values.real(vr::HORIZON);
+    if !(0.0..=MAX_HORIZON_S).contains(&horizon_s) {
+        return Err(ModelError::Error(format!(
+            "horizon: expected 0..={MAX_HORIZON_S} s, found {horizon_s}"
+        )));
+    }
+    let sample_period_s = values.real(vr::SAMPLE_PERIOD);
+    if !(sample_period_s.is_finite() && sample_period_s >= 1e-3) {
+        return Err(ModelError::Error(format!(
+            "sample_period: expected a finite value >= 0.001 s, found {sample_period_s}"
+        )));
+    }
+    let extra = (0..n_extra)
+        .map(|i| values.real(vr::FIRST_EXTRA + i as u32))
+        .collect();
+    Ok(Config {
+        horizon_s,
+        sample_period_s,
+        extra,
+    })
+}
+
+impl<P: Predictor> Model for PredictorFmu<P> {
+    fn description() -> ModelDescription {
+        describe::<P>()
+    }
+
+    fn instantiate(
+        ctx: &InstantiateContext,
+        _values: &mut Values,
+        _log: &mut dyn Log,
+    ) -> Result<Self, ModelError> {
+        let predictor = P::load(ctx)?;
+        Ok(PredictorFmu {
+            predictor,
+            history: History::new(1),
+            t0_s: 0.0,
+            sample_period_s: DEFAULT_SAMPLE_PERIOD_S,
+            horizon_s: DEFAULT_HORIZON_S,
+            next_sample: 0,
+        })
+    }
+
+    fn exit_initialization(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        let specs = P::extra_parameters();
+        let cfg = validate(values, specs.len())?;
+        for (spec, v) in specs.iter().zip(&cfg.extra) {
+            if !(v.is_finite() && *v >= spec.min && *v <= spec.max) {
+                return Err(ModelError::Error(format!(
+                    "{}: expected {}..={} {}, found {}",
+                    spec.name, spec.min, spec.max, spec.unit, v
+                )));
+            }
+        }
+        self.predictor.configure(&cfg)?;
+        self.history = History::new(self.predictor.history_len());
+        self.t0_s = t;
+        self.sample_period_s = cfg.sample_period_s;
+        self.horizon_s = cfg.horizon_s;
+        self.next_sample = 0;
+        values.set_real(vr::HEAVE_PRED, 0.0);
+        values.set_real(vr::PITCH_PRED, 0.0);
+        values.set_boolean(vr::READY, false);
+        log.log(
+            LogLevel::Ok,
+            "logEvents",
+            &format!(
+                "{}: horizon {} s, sample_period {} s, {} samples of history",
+                P::MODEL_IDENTIFIER,
+                cfg.horizon_s,
+                cfg.sample_period_s,
+                self.predictor.history_len()
+            ),
+        );
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        let end = t + h;
+        // Tolerance for communication points accumulated in floating point by the master.
+        let eps = 1e-6 * self.sample_period_s;
+        let s = [values.real(vr::HEAVE), values.real(vr::PITCH)];
+        loop {
+            let ts = self.t0_s + self.next_sample as f64 * self.sample_period_s;
+            if ts >= end - eps {
+                break;
+            }
+            self.next_sample += 1;
+            if ts < t - eps {
+                // An instant before this step's start (only after a restored FMU state at an
+                // earlier time): skip it, nothing was observed then.
+                continue;
+            }
+            if !(s[0].is_finite() && s[1].is_finite()) {
+                return Err(ModelError::Error(format!(
+                    "heave/pitch: expected finite inputs, found {} m / {} rad at t = {t} s",
+                    s[0], s[1]
+                )));
+            }
+            let (p, ready) = self.sample(s)?;
+            values.set_real(vr::HEAVE_PRED, p[0]);
+            values.set_real(vr::PITCH_PRED, p[1]);
+            values.set_boolean(vr::READY, ready);
+        }
+        Ok(())
+    }
+}
+
+/// The persistence predictor: the prediction is the last sample (the baseline every other
+/// predictor must beat). Needs one sample of history.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
+pub struct Persistence;
+
+impl Predictor for Persistence {
+    const MODEL_IDENTIFIER: &'static str = "predictor_persistence";
+    const DESCRIPTION: &'static str = "Persistence baseline: predicted motion = last sample";
+    fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
+        Ok(Persistence)
+    }
+    fn configure(&mut self, _cfg: &Config) -> Result<(), ModelError> {
+        Ok(())
+    }
+    fn history_len(&self) -> usize {
+        1
+    }
+    fn predict(&mut self, window: &[[f64; 2]], _horizon_s: f64) -> Result<[f64; 2], ModelError> {
+        window
+            .last()
+            .copied()
+            .ok_or_else(|| ModelError::Error("persistence: empty history".into()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn persistence_satisfies_the_contract() {
+        crate::testing::check_contract::<Persistence>(None, &[]);
+    }
+
+    #[test]
+    fn sample_instants_are_counted_not_accumulated() {
+        // 0.03 s communication steps: sample instants 0, 0.1, 0.2 ... fall inside steps
+        // [0.09, 0.12), [0.18, 0.21) ...; exactly one sample per 0.1 s.
+        let (mut m, mut v) = crate::testing::instantiate::<Persistence>(None, 1.0, &[]).unwrap();
+        let mut seen = Vec::new();
+        for k in 0..100 {
+            let t = k as f64 * 0.03;
+            v.set_real(vr::HEAVE, t);
+            m.do_step(&mut v, t, 0.03, &mut fmi2_export::NoLog).unwrap();
+            let y = v.real(vr::HEAVE_PRED);
+            if seen.last() != Some(&y) {
+                seen.push(y);
+            }
+        }
+        // Each sample is the (ZOH) input at the communication point whose step holds the instant.
+        assert_eq!(seen.len(), 30);
+        assert!((seen[1] - 0.09).abs() < 1e-12 && (seen[2] - 0.18).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_sample_period_is_an_error_naming_it() {
+        let md = describe::<Persistence>();
+        let mut values = Values::from_description(&md);
+        let ctx = InstantiateContext {
+            instance_name: "x",
+            resource_dir: None,
+        };
+        let mut m =
+            PredictorFmu::<Persistence>::instantiate(&ctx, &mut values, &mut fmi2_export::NoLog)
+                .unwrap();
+        values.set_real(vr::SAMPLE_PERIOD, 0.0);
+        let e = m
+            .exit_initialization(&mut values, 0.0, &mut fmi2_export::NoLog)
+            .unwrap_err();
+        assert!(e.to_string().contains("sample_period"), "{e}");
+    }
+}

@@ -1,0 +1,33 @@
+//! The predictor contract shared by every `predictor_*` FMU (documented in `fmus/PREDICTORS.md`).
+//!
+//! Every predictor FMU has the same variable table head, so that swapping predictors is a change
+//! of the system file alone:
+//!
+//! | vr (Real) | name | causality | unit | meaning |
+//! |---|---|---|---|---|
+//! | 0 | `heave` | input | m | barge heave (measured) |
+//! | 1 | `pitch` | input | rad | barge pitch (measured) |
+//! | 2 | `horizon` | parameter (fixed) | s | prediction horizon, 0..5 s |
+//! | 3 | `sample_period` | parameter (fixed) | s | the inputs are sampled every `sample_period` |
+//! | 4 | `heave_pred` | output (discrete) | m | predicted heave at t_s + horizon |
+//! | 5 | `pitch_pred` | output (discrete) | rad | predicted pitch at t_s + horizon |
+//! | 6.. | predictor-specific parameters | | | |
+//!
+//! Boolean vr 0: `ready` (output, discrete): false until the predictor holds enough history.
+//!
+//! Sampling and feedthrough: sample instants are `t0 + n * sample_period` (integer n, never
+//! accumulated). A `do_step(t, h)` takes every sample instant in `[t, t + h)` from the inputs set
+//! before the step (at communication point t). The outputs after the step are the prediction
+//! made from the last sample t_s for `t_s + horizon`; before `ready` they are the last sample
+//! itself (pass-through), and before any sample (Initialization mode, t0) they are 0. Outputs at
+//! t + h therefore never depend on inputs set for the next step: every output declares
+//! `depends_on(&[])` (no direct feedthrough), and the master may step the predictor before its
+//! input producers.
+#![deny(unsafe_code)]
+
+pub mod contract;
+pub mod history;
+pub mod testing;
+
+pub use contract::*;
+pub use history::History;
