@@ -17,7 +17,10 @@ use crate::types::*;
 
 /// Log categories every FMU of this project declares.
 pub const STANDARD_LOG_CATEGORIES: [(&str, &str); 6] = [
-    ("logEvents", "Initialization, steps, resets and other life-cycle events"),
+    (
+        "logEvents",
+        "Initialization, steps, resets and other life-cycle events",
+    ),
     ("logStatusWarning", "Messages with status fmi2Warning"),
     ("logStatusDiscard", "Messages with status fmi2Discard"),
     ("logStatusError", "Messages with status fmi2Error"),
@@ -41,7 +44,10 @@ impl Builder {
     pub fn new(model_identifier: &str, description: &str) -> Self {
         let mut md = ModelDescription::new(model_identifier, model_identifier, description);
         for (n, d) in STANDARD_LOG_CATEGORIES {
-            md.log_categories.push(LogCategory { name: n.to_string(), description: Some(d.to_string()) });
+            md.log_categories.push(LogCategory {
+                name: n.to_string(),
+                description: Some(d.to_string()),
+            });
         }
         Builder { md }
     }
@@ -50,7 +56,10 @@ impl Builder {
         self
     }
     pub fn log_category(&mut self, name: &str, description: &str) -> &mut Self {
-        self.md.log_categories.push(LogCategory { name: name.into(), description: Some(description.into()) });
+        self.md.log_categories.push(LogCategory {
+            name: name.into(),
+            description: Some(description.into()),
+        });
         self
     }
     pub fn default_experiment(&mut self, start: f64, stop: f64, step: f64) -> &mut Self {
@@ -62,7 +71,14 @@ impl Builder {
         });
         self
     }
-    fn push(&mut self, vr: u32, name: &str, causality: Causality, variability: Variability, kind: VarKind) -> VarMut<'_> {
+    fn push(
+        &mut self,
+        vr: u32,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+        kind: VarKind,
+    ) -> VarMut<'_> {
         let initial = default_initial(causality, variability);
         let dependencies = None;
         self.md.variables.push(ScalarVariable {
@@ -79,21 +95,74 @@ impl Builder {
         VarMut { v }
     }
     /// Declare a Real variable.
-    pub fn real(&mut self, vr: u32, name: &str, causality: Causality, variability: Variability) -> VarMut<'_> {
-        let kind = VarKind::Real { unit: None, display_unit: None, start: None, min: None, max: None, nominal: None };
+    pub fn real(
+        &mut self,
+        vr: u32,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+    ) -> VarMut<'_> {
+        let kind = VarKind::Real {
+            unit: None,
+            display_unit: None,
+            start: None,
+            min: None,
+            max: None,
+            nominal: None,
+        };
         self.push(vr, name, causality, variability, kind)
     }
     /// Declare an Integer variable.
-    pub fn integer(&mut self, vr: u32, name: &str, causality: Causality, variability: Variability) -> VarMut<'_> {
-        self.push(vr, name, causality, variability, VarKind::Integer { start: None, min: None, max: None })
+    pub fn integer(
+        &mut self,
+        vr: u32,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+    ) -> VarMut<'_> {
+        self.push(
+            vr,
+            name,
+            causality,
+            variability,
+            VarKind::Integer {
+                start: None,
+                min: None,
+                max: None,
+            },
+        )
     }
     /// Declare a Boolean variable.
-    pub fn boolean(&mut self, vr: u32, name: &str, causality: Causality, variability: Variability) -> VarMut<'_> {
-        self.push(vr, name, causality, variability, VarKind::Boolean { start: None })
+    pub fn boolean(
+        &mut self,
+        vr: u32,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+    ) -> VarMut<'_> {
+        self.push(
+            vr,
+            name,
+            causality,
+            variability,
+            VarKind::Boolean { start: None },
+        )
     }
     /// Declare a String variable.
-    pub fn string(&mut self, vr: u32, name: &str, causality: Causality, variability: Variability) -> VarMut<'_> {
-        self.push(vr, name, causality, variability, VarKind::String { start: None })
+    pub fn string(
+        &mut self,
+        vr: u32,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+    ) -> VarMut<'_> {
+        self.push(
+            vr,
+            name,
+            causality,
+            variability,
+            VarKind::String { start: None },
+        )
     }
     pub fn finish(self) -> ModelDescription {
         self.md

@@ -7,16 +7,16 @@
 //! master parses back from any third-party FMU.
 #![forbid(unsafe_code)]
 
+pub mod builder;
+pub mod guid;
+pub mod parse;
 pub mod types;
 pub mod units;
 pub mod write;
-pub mod parse;
-pub mod guid;
-pub mod builder;
 
-pub use types::*;
-pub use units::{UnitDef, DisplayUnit, BaseUnit, unit_def};
-pub use guid::guid_of;
 pub use builder::{Builder, VarMut};
-pub use write::to_xml;
+pub use guid::{guid_of, with_guid};
 pub use parse::{from_xml, ParseError};
+pub use types::*;
+pub use units::{unit_def, BaseUnit, DisplayUnit, UnitDef};
+pub use write::to_xml;

@@ -10,5 +10,8 @@ pub enum ParseError {
 
 /// Parse FMI 2.0 XML. `file` only names the source in error messages.
 pub fn from_xml(file: &str, _xml: &str) -> Result<ModelDescription, ParseError> {
-    Err(ParseError::Invalid { file: file.into(), message: "parser not implemented yet".into() })
+    Err(ParseError::Invalid {
+        file: file.into(),
+        message: "parser not implemented yet".into(),
+    })
 }

@@ -209,7 +209,9 @@ impl ModelDescription {
 
     /// Outputs, in declaration order.
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.variables.iter().filter(|v| v.causality == Causality::Output)
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
     }
 
     /// Does output `output` depend directly (feedthrough) on input `input`?
