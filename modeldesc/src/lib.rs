@@ -12,6 +12,7 @@ pub mod guid;
 pub mod parse;
 pub mod types;
 pub mod units;
+pub mod validate;
 pub mod write;
 
 pub use builder::{Builder, VarMut};
@@ -19,4 +20,5 @@ pub use guid::{guid_of, with_guid};
 pub use parse::{from_xml, ParseError};
 pub use types::*;
 pub use units::{unit_def, BaseUnit, DisplayUnit, UnitDef};
+pub use validate::validate;
 pub use write::to_xml;
