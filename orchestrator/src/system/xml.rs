@@ -1,0 +1,271 @@
+//! A small namespace-resolved element tree over `quick-xml`'s [`NsReader`], with the 1-based
+//! source line of every element, so the SSP and OSP readers can name `file:line` in every
+//! message. Only what system files need: elements, attributes (unprefixed or resolved), text.
+
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::name::ResolveResult;
+use quick_xml::reader::NsReader;
+
+use super::error::SystemError;
+
+/// One element: namespace URI (empty when unbound), local name, attributes, children, text.
+#[derive(Debug, Clone)]
+pub struct Element {
+    /// Namespace URI the element's prefix resolves to; `""` when it has none.
+    pub ns: String,
+    /// Local name (without prefix).
+    pub name: String,
+    /// Name as written (`ssd:Component`), for messages.
+    pub qname: String,
+    /// Attributes by local name, in document order; namespace declarations left out.
+    pub attrs: Vec<(String, String)>,
+    pub children: Vec<Element>,
+    /// Concatenated text content, trimmed.
+    pub text: String,
+    /// 1-based line of the start tag.
+    pub line: usize,
+}
+
+impl Element {
+    /// Attribute value by local name.
+    pub fn attr(&self, name: &str) -> Option<&str> {
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
+    }
+
+    /// Children in namespace `ns` with local name `name`.
+    pub fn children_named<'a>(
+        &'a self,
+        ns: &'a str,
+        name: &'a str,
+    ) -> impl Iterator<Item = &'a Element> + 'a {
+        self.children
+            .iter()
+            .filter(move |c| c.ns == ns && c.name == name)
+    }
+
+    /// The first child in `ns` called `name`.
+    pub fn child(&self, ns: &str, name: &str) -> Option<&Element> {
+        self.children.iter().find(|c| c.ns == ns && c.name == name)
+    }
+
+    /// Is this element `{ns}name`?
+    pub fn is(&self, ns: &str, name: &str) -> bool {
+        self.ns == ns && self.name == name
+    }
+}
+
+/// 1-based line number of byte `offset` in `text`.
+pub fn line_of(text: &str, offset: usize) -> usize {
+    let end = offset.min(text.len());
+    1 + text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+}
+
+fn xml_err(file: &str, text: &str, offset: u64, message: String) -> SystemError {
+    SystemError::Xml {
+        file: file.to_string(),
+        line: line_of(text, offset as usize),
+        message,
+    }
+}
+
+fn open(
+    reader: &NsReader<&[u8]>,
+    e: &BytesStart,
+    file: &str,
+    text: &str,
+    offset: u64,
+) -> Result<Element, SystemError> {
+    let qname = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+    let ns = match reader.resolve_element(e.name()).0 {
+        ResolveResult::Bound(n) => String::from_utf8_lossy(n.as_ref()).into_owned(),
+        ResolveResult::Unbound => String::new(),
+        ResolveResult::Unknown(p) => {
+            return Err(xml_err(
+                file,
+                text,
+                offset,
+                format!(
+                    "<{qname}>: namespace prefix '{}' is not declared",
+                    String::from_utf8_lossy(&p)
+                ),
+            ))
+        }
+    };
+    let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
+    let mut attrs = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|err| {
+            xml_err(
+                file,
+                text,
+                offset,
+                format!("<{qname}>: bad attribute: {err}"),
+            )
+        })?;
+        let key = a.key.as_ref();
+        if key == b"xmlns" || key.starts_with(b"xmlns:") {
+            continue;
+        }
+        let (_, local) = reader.resolve_attribute(a.key);
+        let local = String::from_utf8_lossy(local.as_ref()).into_owned();
+        let value = a
+            .unescape_value()
+            .map_err(|err| {
+                xml_err(
+                    file,
+                    text,
+                    offset,
+                    format!("<{qname}> attribute {local}: {err}"),
+                )
+            })?
+            .into_owned();
+        attrs.push((local, value));
+    }
+    Ok(Element {
+        ns,
+        name,
+        qname,
+        attrs,
+        children: Vec::new(),
+        text: String::new(),
+        line: line_of(text, offset as usize),
+    })
+}
+
+/// Parse a whole document into its root element. `file` only names the source in messages.
+pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
+    let mut reader = NsReader::from_str(text);
+    reader.config_mut().trim_text(true);
+    let mut stack: Vec<Element> = Vec::new();
+    let mut root: Option<Element> = None;
+    loop {
+        // Skip the whitespace the reader trims, so the offset is that of the next tag.
+        let offset = {
+            let at = (reader.buffer_position() as usize).min(text.len());
+            let rest = text.get(at..).unwrap_or("");
+            (at + rest.len() - rest.trim_start().len()) as u64
+        };
+        let ev = reader.read_event();
+        let ev = match ev {
+            Ok(x) => x,
+            Err(err) => {
+                return Err(xml_err(
+                    file,
+                    text,
+                    reader.error_position(),
+                    err.to_string(),
+                ))
+            }
+        };
+        match ev {
+            Event::Start(e) => {
+                let el = open(&reader, &e, file, text, offset)?;
+                stack.push(el);
+            }
+            Event::Empty(e) => {
+                let el = open(&reader, &e, file, text, offset)?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(el),
+                    None if root.is_none() => root = Some(el),
+                    None => {
+                        return Err(xml_err(file, text, offset, "a second root element".into()))
+                    }
+                }
+            }
+            Event::End(_) => {
+                let Some(el) = stack.pop() else {
+                    return Err(xml_err(
+                        file,
+                        text,
+                        offset,
+                        "end tag without start tag".into(),
+                    ));
+                };
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(el),
+                    None if root.is_none() => root = Some(el),
+                    None => {
+                        return Err(xml_err(file, text, offset, "a second root element".into()))
+                    }
+                }
+            }
+            Event::Text(t) => {
+                let s = t
+                    .unescape()
+                    .map_err(|err| xml_err(file, text, offset, err.to_string()))?;
+                match stack.last_mut() {
+                    Some(parent) => parent.text.push_str(s.trim()),
+                    None if s.trim().is_empty() => {}
+                    None => {
+                        return Err(xml_err(
+                            file,
+                            text,
+                            offset,
+                            "text outside the root element".into(),
+                        ))
+                    }
+                }
+            }
+            Event::CData(t) => {
+                if let Some(parent) = stack.last_mut() {
+                    parent.text.push_str(&String::from_utf8_lossy(&t));
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    if let Some(open) = stack.last() {
+        return Err(SystemError::Xml {
+            file: file.to_string(),
+            line: line_of(text, text.len()),
+            message: format!(
+                "unexpected end of file: <{}> opened at line {} is not closed",
+                open.qname, open.line
+            ),
+        });
+    }
+    root.ok_or_else(|| SystemError::Xml {
+        file: file.to_string(),
+        line: 1,
+        message: "no root element".into(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn namespaces_and_lines() {
+        let doc = "<?xml version=\"1.0\"?>\n<a:R xmlns:a=\"urn:a\" xmlns=\"urn:d\">\n  <B x=\"1\"/>\n  <a:C>t &amp; u</a:C>\n</a:R>\n";
+        let r = parse("f", doc).unwrap();
+        assert!(r.is("urn:a", "R"));
+        assert_eq!(r.line, 2);
+        assert!(r.children[0].is("urn:d", "B"));
+        assert_eq!(r.children[0].attr("x"), Some("1"));
+        assert_eq!(r.children[0].line, 3);
+        assert_eq!(r.children[1].text, "t & u");
+        assert_eq!(r.children[1].line, 4);
+    }
+
+    #[test]
+    fn mismatched_end_tag_has_line() {
+        let doc = "<R>\n<B>\n</C>\n</R>\n";
+        match parse("f.xml", doc) {
+            Err(SystemError::Xml { line, .. }) => assert_eq!(line, 3),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn unknown_prefix() {
+        assert!(matches!(parse("f", "<x:R/>"), Err(SystemError::Xml { .. })));
+    }
+}
