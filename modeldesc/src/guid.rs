@@ -84,5 +84,5 @@ mod tests {
     fn pinned_guid() {
         assert_eq!(guid_of(&sample()), PINNED);
     }
-    const PINNED: &str = "{01b53be8-97ce-1cbc-fb63-a59e13a8369c}";
+    const PINNED: &str = "{51cf44ac-5e14-f9ee-0088-36dbaf4bb7ed}";
 }

@@ -17,7 +17,7 @@ pub mod write;
 
 pub use builder::{Builder, VarMut};
 pub use guid::{guid_of, with_guid};
-pub use parse::{from_xml, ParseError};
+pub use parse::{from_xml, parse_units, ParseError, ParsedUnit};
 pub use types::*;
 pub use units::{unit_def, BaseUnit, DisplayUnit, UnitDef};
 pub use validate::validate;

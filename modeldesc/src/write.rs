@@ -71,8 +71,8 @@ pub fn to_xml(md: &ModelDescription) -> String {
         "canNotUseMemoryManagementFunctions",
         cs.can_not_use_memory_management_functions,
     );
-    bool_attr(&mut x, "canGetAndSetFMUState", cs.can_get_and_set_fmu_state);
-    bool_attr(&mut x, "canSerializeFMUState", cs.can_serialize_fmu_state);
+    bool_attr(&mut x, "canGetAndSetFMUstate", cs.can_get_and_set_fmu_state);
+    bool_attr(&mut x, "canSerializeFMUstate", cs.can_serialize_fmu_state);
     bool_attr(
         &mut x,
         "providesDirectionalDerivative",
