@@ -503,19 +503,20 @@ impl Cx<'_> {
             "continuous" => Variability::Continuous,
             c => return Err(self.err(sv, format!("variable '{name}': variability=\"{c}\", expected constant, fixed, tunable, discrete or continuous"))),
         };
-        let initial =
-            match sv.attr("initial") {
-                None => None,
-                Some("exact") => Some(Initial::Exact),
-                Some("approx") => Some(Initial::Approx),
-                Some("calculated") => Some(Initial::Calculated),
-                Some(c) => return Err(self.err(
+        let initial = match sv.attr("initial") {
+            None => None,
+            Some("exact") => Some(Initial::Exact),
+            Some("approx") => Some(Initial::Approx),
+            Some("calculated") => Some(Initial::Calculated),
+            Some(c) => {
+                return Err(self.err(
                     sv,
                     format!(
                         "variable '{name}': initial=\"{c}\", expected exact, approx or calculated"
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let t = sv
             .children
             .iter()
