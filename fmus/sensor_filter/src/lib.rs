@@ -1,0 +1,2 @@
+//! Barge motion sensor model (work in progress).
+#![deny(unsafe_code)]
