@@ -75,6 +75,15 @@ fn value_type(v: &Value) -> VarType {
     }
 }
 
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::Real(x) => x.to_string(),
+        Value::Integer(x) => x.to_string(),
+        Value::Boolean(x) => x.to_string(),
+        Value::String(x) => format!("{x:?}"),
+    }
+}
+
 fn unit_str(u: Option<&str>) -> &str {
     match u {
         None | Some("") => "1",
@@ -146,10 +155,18 @@ pub fn check_with(
     for (i, c) in sys.components.iter().enumerate() {
         let l = comp_line(&c.name);
         if by_name.insert(c.name.as_str(), i).is_some() {
-            // The Detail only knows the first; name the later one by position.
+            // The k-th declaration of this name is the k-th entry of that name in the Detail.
+            let k = sys.components[..i]
+                .iter()
+                .filter(|o| o.name == c.name)
+                .count();
+            let dl = detail
+                .and_then(|d| d.components.iter().filter(|(n, _)| n == &c.name).nth(k))
+                .map(|(_, l)| (l.file.clone(), l.line))
+                .or(l.clone());
             cx.push(
                 ProblemKind::DuplicateInstance,
-                l.as_ref().map(|(f, n)| (f.as_str(), *n)),
+                dl.as_ref().map(|(f, n)| (f.as_str(), *n)),
                 format!(
                     "instance {}: declared more than once (component #{} repeats the name)",
                     c.name,
@@ -236,10 +253,11 @@ pub fn check_with(
                     ProblemKind::ValueTypeMismatch,
                     l,
                     format!(
-                        "value for {}.{var}: expected a {} value, found {} {value:?}",
+                        "value for {}.{var}: expected a {} value, found {} {}",
                         c.name,
                         type_name(want),
-                        type_name(got)
+                        type_name(got),
+                        value_text(value)
                     ),
                 );
             }

@@ -253,3 +253,6 @@ pub(crate) fn find_fmu(base: &Path, source: &str, opts: &LoadOptions) -> Option<
 pub(crate) fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
+
+#[cfg(test)]
+mod tests;
