@@ -299,6 +299,61 @@ fn bindings(
     Ok(out)
 }
 
+/// Give `full` = `instance.variable` its value (the longest instance name that prefixes it
+/// wins, since variable names contain dots too). Returns (instance, variable).
+fn assign_system_parameter(
+    components: &mut [Component],
+    full: &str,
+    value: Value,
+    l: &Loc,
+) -> Result<(String, String), SystemError> {
+    let target = components
+        .iter_mut()
+        .filter(|c| {
+            full.len() > c.name.len() + 1
+                && full.starts_with(&c.name)
+                && full.as_bytes()[c.name.len()] == b'.'
+        })
+        .max_by_key(|c| c.name.len());
+    let Some(c) = target else {
+        return Err(SystemError::Schema {
+            file: l.file.clone(),
+            line: l.line,
+            element: "ssv:Parameter".into(),
+            message: format!(
+                "parameter {full} bound on the system: expected <instance>.<variable> naming a component of the system"
+            ),
+        });
+    };
+    let var = full[c.name.len() + 1..].to_string();
+    c.parameters.push((var.clone(), value));
+    Ok((c.name.clone(), var))
+}
+
+/// Apply a system-level parameter set (names `instance.variable`, e.g. `sahc_3.mode`) on top of
+/// a loaded structure: its values are appended to each component's parameters, so they win.
+/// This is how a scenario switches e.g. the compensation mode (`mode_phc.ssv`) without another
+/// `.ssd`. Returns the (instance, variable, where) of each value applied, in order; on error
+/// nothing is applied.
+pub fn apply_parameter_set(
+    sys: &mut SystemStructure,
+    ssv: &Path,
+) -> Result<Vec<(String, String, Loc)>, SystemError> {
+    let file = ssv.display().to_string();
+    let text = fs::read_to_string(ssv).map_err(|e| SystemError::Io {
+        file: file.clone(),
+        source: e,
+    })?;
+    let mut components = sys.components.clone();
+    let mut applied = Vec::new();
+    for (full, value, l) in parse_ssv(&file, &text)? {
+        let (i, v) = assign_system_parameter(&mut components, &full, value, &l)?;
+        applied.push((i, v, l));
+    }
+    sys.components = components;
+    Ok(applied)
+}
+
 fn connector(file: &str, instance: &str, c: &Element) -> Result<Connector, SystemError> {
     use modeldesc::VarType;
     let name = req(file, c, "name")?;
@@ -471,27 +526,8 @@ fn parse_ssd(
     // System-level parameter bindings: `instance.variable`.
     for pb in system.children_named(NS_SSD, "ParameterBindings") {
         for (full, value, l) in bindings(file, pb, files, &mut refs.ssvs)? {
-            let target = components
-                .iter_mut()
-                .filter(|c| {
-                    full.len() > c.name.len() + 1
-                        && full.starts_with(&c.name)
-                        && full.as_bytes()[c.name.len()] == b'.'
-                })
-                .max_by_key(|c| c.name.len());
-            let Some(c) = target else {
-                return Err(SystemError::Schema {
-                    file: l.file.clone(),
-                    line: l.line,
-                    element: "ssv:Parameter".into(),
-                    message: format!(
-                        "parameter {full} bound on the system: expected <instance>.<variable> naming a component of the system"
-                    ),
-                });
-            };
-            let var = full[c.name.len() + 1..].to_string();
-            detail.parameters.push((c.name.clone(), var.clone(), l));
-            c.parameters.push((var, value));
+            let (instance, var) = assign_system_parameter(&mut components, &full, value, &l)?;
+            detail.parameters.push((instance, var, l));
         }
     }
 

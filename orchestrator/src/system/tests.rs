@@ -537,3 +537,267 @@ fn missing_model_description_and_no_detail() {
     assert_eq!(e.problems()[0].kind, ProblemKind::MissingModelDescription);
     assert!(e.problems()[0].line.is_none());
 }
+
+// ---- examples/salvage -------------------------------------------------------------------
+
+fn salvage(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/salvage")
+        .join(name)
+}
+
+fn structure_only() -> LoadOptions {
+    LoadOptions {
+        fmu_dirs: vec![],
+        require_fmus: false,
+    }
+}
+
+/// The value a component ends up with for `var` (the last one given).
+fn final_value<'a>(s: &'a SystemStructure, inst: &str, var: &str) -> Option<&'a Value> {
+    let c = s.components.iter().find(|c| c.name == inst)?;
+    c.parameters
+        .iter()
+        .rev()
+        .find(|(n, _)| n == var)
+        .map(|(_, v)| v)
+}
+
+fn fmu_name(c: &Component) -> String {
+    c.fmu.file_name().unwrap().to_string_lossy().into_owned()
+}
+
+#[test]
+fn salvage_main_system_structure() {
+    let s = load_with(salvage("SystemStructure.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    let names: Vec<&str> = s.components.iter().map(|c| c.name.as_str()).collect();
+    let mut want = vec!["barge".to_string(), "sensor".into(), "predictor".into()];
+    want.extend((1..=9).map(|i| format!("sahc_{i}")));
+    want.extend(["slings".to_string(), "wreck".into()]);
+    assert_eq!(names, want);
+    assert_eq!(s.base_step, Some(0.005));
+    assert_eq!(s.algorithm.as_deref(), Some("gauss-seidel"));
+    for c in &s.components {
+        let dec = if c.name == "sensor" || c.name == "predictor" {
+            20
+        } else {
+            1
+        };
+        assert_eq!(c.decimation, dec, "{}", c.name);
+    }
+    assert_eq!(fmu_name(&s.components[2]), "predictor_lstm.fmu");
+    // 2 barge->sensor, 2 sensor->predictor, 18 predictor->sahc, 2 barge->slings,
+    // 18 sahc<->slings, 2 slings->wreck, 2 wreck->slings.
+    assert_eq!(s.connections.len(), 46);
+    for i in 1..=9 {
+        let sahc = format!("sahc_{i}");
+        assert_eq!(
+            final_value(&s, &sahc, "x_position"),
+            Some(&Value::Real(-50.0 + 10.0 * i as f64))
+        );
+        assert_eq!(final_value(&s, &sahc, "mode"), Some(&Value::Integer(2)));
+        let into = |v: &str| {
+            s.connections
+                .iter()
+                .filter(|c| c.to == ep(&sahc, v))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(into("heave_ref")[0].from, ep("predictor", "heave_pred"));
+        assert_eq!(
+            into("tension")[0].from,
+            ep("slings", &format!("sling[{i}].tension"))
+        );
+    }
+    assert_eq!(
+        final_value(&s, "predictor", "horizon"),
+        Some(&Value::Real(3.0))
+    );
+}
+
+#[test]
+fn salvage_variants() {
+    let main = load_with(salvage("SystemStructure.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    // The predictor swap changes only the predictor's source.
+    for (file, fmu) in [
+        ("predictor_ar.ssd", "predictor_ar.fmu"),
+        ("predictor_wiener.ssd", "predictor_wiener.fmu"),
+    ] {
+        let v = load_with(salvage(file), &structure_only()).unwrap().system;
+        assert_eq!(v.connections, main.connections, "{file}");
+        assert_eq!(
+            (v.base_step, &v.algorithm, v.stop_time),
+            (main.base_step, &main.algorithm, main.stop_time)
+        );
+        for (a, b) in v.components.iter().zip(&main.components) {
+            assert_eq!(
+                (&a.name, a.decimation, &a.parameters),
+                (&b.name, b.decimation, &b.parameters),
+                "{file}"
+            );
+            if a.name == "predictor" {
+                assert_eq!(fmu_name(a), fmu);
+            } else {
+                assert_eq!(a.fmu, b.fmu);
+            }
+        }
+    }
+    // Noise-free: barge -> predictor, no sensor, 0.6 s horizon.
+    let nf = load_with(salvage("noise_free.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    assert!(nf.components.iter().all(|c| c.name != "sensor"));
+    assert!(nf
+        .connections
+        .iter()
+        .any(|c| c.from == ep("barge", "heave") && c.to == ep("predictor", "heave")));
+    assert_eq!(
+        final_value(&nf, "predictor", "horizon"),
+        Some(&Value::Real(0.6))
+    );
+    // Oracle: barge oracle -> every sahc reference, no sensor or predictor.
+    let or = load_with(salvage("oracle.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    assert_eq!(or.components.len(), 12);
+    for i in 1..=9 {
+        let r = or
+            .connections
+            .iter()
+            .find(|c| c.to == ep(&format!("sahc_{i}"), "pitch_ref"))
+            .unwrap();
+        assert_eq!(r.from, ep("barge", "pitch_oracle"));
+    }
+    // No prediction with noise: filtered measurement -> sahc.
+    let np = load_with(salvage("no_prediction_noisy.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    let r = np
+        .connections
+        .iter()
+        .find(|c| c.to == ep("sahc_5", "heave_ref"))
+        .unwrap();
+    assert_eq!(r.from, ep("sensor", "heave_filtered"));
+    // Modes by parameter set on top of any variant.
+    for (set, mode) in [
+        ("mode_none.ssv", 0),
+        ("mode_phc.ssv", 1),
+        ("mode_sahc.ssv", 2),
+    ] {
+        let mut s = main.clone();
+        let applied = ssp::apply_parameter_set(&mut s, &salvage(set)).unwrap();
+        assert_eq!(applied.len(), 9);
+        for i in 1..=9 {
+            assert_eq!(
+                final_value(&s, &format!("sahc_{i}"), "mode"),
+                Some(&Value::Integer(mode)),
+                "{set}"
+            );
+        }
+    }
+    // A set naming an instance the system lacks is refused, and nothing is applied.
+    let mut s = or.clone();
+    let e = ssp::apply_parameter_set(&mut s, &salvage("predictor_noisy.ssv")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("parameter horizon bound on the system: expected <instance>.<variable>"),
+        "{e}"
+    );
+    assert_eq!(s, or);
+}
+
+#[test]
+fn salvage_osp_is_equivalent_to_the_ssd() {
+    let ssd = load_with(salvage("SystemStructure.ssd"), &structure_only())
+        .unwrap()
+        .system;
+    let osp = load_with(salvage("OspSystemStructure.xml"), &structure_only())
+        .unwrap()
+        .system;
+    assert_eq!(osp.base_step, ssd.base_step);
+    assert_eq!(osp.connections, ssd.connections);
+    assert_eq!(osp.components.len(), ssd.components.len());
+    for (a, b) in osp.components.iter().zip(&ssd.components) {
+        assert_eq!(
+            (&a.name, a.decimation, &a.fmu),
+            (&b.name, b.decimation, &b.fmu)
+        );
+        let finals = |c: &Component| {
+            let mut m = std::collections::BTreeMap::new();
+            for (n, v) in &c.parameters {
+                m.insert(n.clone(), format!("{v:?}"));
+            }
+            m
+        };
+        assert_eq!(finals(a), finals(b), "{}", a.name);
+    }
+}
+
+/// The model description inside a packaged `.fmu`.
+fn packaged_md(fmu: &Path) -> Option<ModelDescription> {
+    let f = std::fs::File::open(fmu).ok()?;
+    let mut z = zip::ZipArchive::new(f).ok()?;
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").ok()?, &mut text).ok()?;
+    modeldesc::from_xml(&fmu.display().to_string(), &text).ok()
+}
+
+/// Every salvage file checks against the packaged FMUs in `target/fmu/`, when they are there
+/// (`cargo xtask package`); otherwise the test says which are missing and checks nothing.
+#[test]
+fn salvage_checks_against_packaged_fmus() {
+    let fmu_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu");
+    let opts = LoadOptions {
+        fmu_dirs: vec![fmu_dir.clone()],
+        require_fmus: true,
+    };
+    for file in [
+        "SystemStructure.ssd",
+        "predictor_ar.ssd",
+        "predictor_wiener.ssd",
+        "noise_free.ssd",
+        "no_prediction_noisy.ssd",
+        "oracle.ssd",
+        "OspSystemStructure.xml",
+    ] {
+        let l = match load_with(salvage(file), &opts) {
+            Ok(l) => l,
+            Err(SystemError::MissingFmu { path, .. }) => {
+                eprintln!("{file}: not checked, {} is not packaged", path.display());
+                continue;
+            }
+            Err(e) => panic!("{e}"),
+        };
+        let mut mds = Vec::new();
+        for c in &l.system.components {
+            match packaged_md(&c.fmu) {
+                Some(md) => mds.push((c.name.clone(), md)),
+                None => panic!(
+                    "{file}: cannot read modelDescription.xml of {}",
+                    c.fmu.display()
+                ),
+            }
+        }
+        if let Err(e) = check_with(&l.system, Some(&l.detail), &mds) {
+            panic!("{e}");
+        }
+        // The same system packed into an .ssp reads back the same and checks too.
+        if file.ends_with(".ssd") {
+            let out = fmu_dir().join(file.replace(".ssd", ".ssp"));
+            ssp::pack(salvage(file), &fmu_dir, &out).unwrap();
+            let p = load_with(
+                &out,
+                &LoadOptions {
+                    fmu_dirs: vec![],
+                    require_fmus: true,
+                },
+            )
+            .unwrap();
+            assert_eq!(p.system.connections, l.system.connections);
+            check(&p.system, &mds).unwrap();
+        }
+    }
+}
