@@ -749,9 +749,9 @@ fn packaged_md(fmu: &Path) -> Option<ModelDescription> {
 /// (`cargo xtask package`); otherwise the test says which are missing and checks nothing.
 #[test]
 fn salvage_checks_against_packaged_fmus() {
-    let fmu_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu");
+    let packaged = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu");
     let opts = LoadOptions {
-        fmu_dirs: vec![fmu_dir.clone()],
+        fmu_dirs: vec![packaged.clone()],
         require_fmus: true,
     };
     for file in [
@@ -787,7 +787,7 @@ fn salvage_checks_against_packaged_fmus() {
         // The same system packed into an .ssp reads back the same and checks too.
         if file.ends_with(".ssd") {
             let out = fmu_dir().join(file.replace(".ssd", ".ssp"));
-            ssp::pack(salvage(file), &fmu_dir, &out).unwrap();
+            ssp::pack(salvage(file), &packaged, &out).unwrap();
             let p = load_with(
                 &out,
                 &LoadOptions {
