@@ -10,7 +10,8 @@ pub enum ModelError {
     /// The step cannot be completed as asked, but the instance stays usable (`fmi2Discard`).
     #[error("{0}")]
     Discard(String),
-    /// Bad parameter, input, resource file etc. (`fmi2Error`); the instance goes to Terminated.
+    /// Bad parameter, input, resource file etc. (`fmi2Error`); the instance goes to the Error
+    /// state (only getters, FMU-state functions, `fmi2Reset` and `fmi2FreeInstance` remain).
     #[error("{0}")]
     Error(String),
     /// Internal state is corrupt (`fmi2Fatal`); the instance is poisoned.
@@ -28,8 +29,8 @@ pub struct Values {
 }
 
 impl Values {
-    /// Read a Real by value reference. Panics only on a table bug (vr not declared) — use the
-    /// `get_*` variants on paths reachable from the ABI.
+    /// Read a Real by value reference; NaN for an undeclared vr (never panics). [`Values::get_real`]
+    /// tells the two apart.
     pub fn real(&self, vr: u32) -> f64 {
         self.reals.get(vr as usize).copied().unwrap_or(f64::NAN)
     }
@@ -55,12 +56,31 @@ impl Values {
         }
     }
     pub fn string(&self, vr: u32) -> &str {
-        self.strings.get(vr as usize).map(|s| s.as_str()).unwrap_or("")
+        self.strings
+            .get(vr as usize)
+            .map(|s| s.as_str())
+            .unwrap_or("")
     }
     pub fn set_string(&mut self, vr: u32, v: &str) {
         if let Some(x) = self.strings.get_mut(vr as usize) {
             *x = v.to_string();
         }
+    }
+    /// The Real at `vr`, `None` if the store has no such slot.
+    pub fn get_real(&self, vr: u32) -> Option<f64> {
+        self.reals.get(vr as usize).copied()
+    }
+    /// The Integer at `vr`, `None` if the store has no such slot.
+    pub fn get_integer(&self, vr: u32) -> Option<i32> {
+        self.integers.get(vr as usize).copied()
+    }
+    /// The Boolean at `vr`, `None` if the store has no such slot.
+    pub fn get_boolean(&self, vr: u32) -> Option<bool> {
+        self.booleans.get(vr as usize).copied()
+    }
+    /// The String at `vr`, `None` if the store has no such slot.
+    pub fn get_string(&self, vr: u32) -> Option<&str> {
+        self.strings.get(vr as usize).map(|s| s.as_str())
     }
     /// A store holding every declared start value (0 / false / "" where none is declared).
     pub fn from_description(md: &ModelDescription) -> Values {
@@ -142,15 +162,30 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Create a model with start values already in `values`. Load resource files here; a
     /// missing or malformed file is a `ModelError::Error` naming the file.
-    fn instantiate(ctx: &InstantiateContext, values: &mut Values, log: &mut dyn Log) -> Result<Self, ModelError>;
+    fn instantiate(
+        ctx: &InstantiateContext,
+        values: &mut Values,
+        log: &mut dyn Log,
+    ) -> Result<Self, ModelError>;
 
     /// Called by `fmi2ExitInitializationMode`: parameters and initial inputs are set. Validate
     /// parameters (name the variable and the expected range), compute initial outputs.
-    fn exit_initialization(&mut self, values: &mut Values, t: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+    fn exit_initialization(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError>;
 
     /// Advance from `t` to `t + h` (layer has checked t and h). Inputs are in `values`; write
     /// outputs into `values`. Internal sub-steps at fixed `t0 + n*dt`.
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError>;
 
     /// Optional hook when outputs must be refreshed after inputs change in Initialization or
     /// after `fmi2SetReal` in StepComplete (for feedthrough outputs). Default: nothing.
