@@ -1,0 +1,102 @@
+//! Run statistics: per-instance step time (wall clock around `do_step`) and the real-time
+//! factor, written as JSON to `<output>.stats.json` (atomically).
+
+use super::atomic::AtomicFile;
+use super::ObserverError;
+use crate::algorithm::StepStats;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Statistics of one instance.
+#[derive(Debug, Clone, Serialize)]
+pub struct InstanceStats {
+    pub instance: String,
+    pub steps: u64,
+    pub total_s: f64,
+    pub mean_us: f64,
+    pub max_us: f64,
+}
+
+/// Statistics of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunStats {
+    /// Simulated time covered [s].
+    pub simulated_s: f64,
+    /// Wall-clock time of the stepping loop [s].
+    pub wall_s: f64,
+    /// simulated / wall (> 1 is faster than real time).
+    pub real_time_factor: f64,
+    pub base_steps: u64,
+    /// Wall time per base step not spent inside `do_step` (master overhead incl. get/set) [µs].
+    pub master_overhead_per_step_us: f64,
+    pub coupling_iterations: u64,
+    pub algorithm: String,
+    pub instances: Vec<InstanceStats>,
+    /// Error that ended the run, if any.
+    pub error: Option<String>,
+}
+
+impl RunStats {
+    pub fn new(
+        names: &[String],
+        stats: &[StepStats],
+        simulated_s: f64,
+        wall_s: f64,
+        base_steps: u64,
+        coupling_iterations: u64,
+        algorithm: String,
+        error: Option<String>,
+    ) -> RunStats {
+        let instances: Vec<InstanceStats> = names
+            .iter()
+            .zip(stats)
+            .map(|(n, s)| InstanceStats {
+                instance: n.clone(),
+                steps: s.steps,
+                total_s: s.total_ns as f64 * 1e-9,
+                mean_us: if s.steps > 0 {
+                    s.total_ns as f64 * 1e-3 / s.steps as f64
+                } else {
+                    0.0
+                },
+                max_us: s.max_ns as f64 * 1e-3,
+            })
+            .collect();
+        let in_steps: f64 = instances.iter().map(|i| i.total_s).sum();
+        RunStats {
+            simulated_s,
+            wall_s,
+            real_time_factor: if wall_s > 0.0 {
+                simulated_s / wall_s
+            } else {
+                f64::INFINITY
+            },
+            base_steps,
+            master_overhead_per_step_us: if base_steps > 0 {
+                (wall_s - in_steps).max(0.0) * 1e6 / base_steps as f64
+            } else {
+                0.0
+            },
+            coupling_iterations,
+            algorithm,
+            instances,
+            error,
+        }
+    }
+
+    /// `<output>.stats.json` beside the result file.
+    pub fn path_for(output: &Path) -> PathBuf {
+        let mut s = output.as_os_str().to_owned();
+        s.push(".stats.json");
+        PathBuf::from(s)
+    }
+
+    /// Write atomically as pretty JSON.
+    pub fn write(&self, dest: &Path) -> Result<(), ObserverError> {
+        let j = serde_json::to_vec_pretty(self).map_err(|e| ObserverError::Io {
+            file: dest.display().to_string(),
+            message: e.to_string(),
+        })?;
+        AtomicFile::write_all(dest, &j)
+    }
+}
