@@ -89,6 +89,23 @@ pub extern "C" fn get_version() -> *const c_char {
     fmi2Version.as_ptr()
 }
 
+/// Not an FMI function: `const char* sahc_model_description_xml(void)`, the
+/// `modelDescription.xml` (GUID filled) generated from [`Model::description`], process-static.
+/// `cargo xtask package` reads it from the built library. Null if building it panicked.
+pub extern "C" fn model_description_xml<M: Model>() -> *const c_char {
+    match catch_unwind(|| described::<M>().xml().as_ptr()) {
+        Ok(p) => p,
+        Err(payload) => {
+            let m = crate::guard::panic_message(payload.as_ref());
+            std::mem::forget(payload);
+            orphan(&format!(
+                "sahc_model_description_xml: panic while building the description: {m}"
+            ));
+            std::ptr::null()
+        }
+    }
+}
+
 // ---- instantiation ---------------------------------------------------------------------------
 
 /// `fmi2Instantiate`. Returns null, after logging through the callback (or to the orphan

@@ -5,6 +5,7 @@ use crate::model::Model;
 use modeldesc::{ModelDescription, ScalarVariable, VarType};
 use std::any::TypeId;
 use std::collections::HashMap;
+use std::ffi::{CStr, CString};
 use std::sync::{Mutex, OnceLock};
 
 /// A model type's description, GUID and value-reference index.
@@ -18,6 +19,8 @@ pub struct Described {
     index: [Vec<Option<usize>>; 4],
     /// A table error (duplicate value reference), reported at `fmi2Instantiate`.
     pub table_error: Option<String>,
+    /// `modelDescription.xml` with the GUID filled, built on first request.
+    xml: OnceLock<CString>,
 }
 
 /// Position of a type in the per-type arrays.
@@ -76,7 +79,17 @@ impl Described {
             guid,
             index,
             table_error,
+            xml: OnceLock::new(),
         }
+    }
+
+    /// `modelDescription.xml` (GUID filled) as a process-static C string.
+    pub fn xml(&self) -> &CStr {
+        self.xml.get_or_init(|| {
+            let mut md = self.md.clone();
+            md.guid = self.guid.clone();
+            crate::log::c_text(&modeldesc::to_xml(&md))
+        })
     }
 
     /// The variable of type `t` with value reference `vr`.

@@ -36,7 +36,8 @@ pub use state::{Func, State};
 ///
 /// Expands to a hidden module with one `#[no_mangle] pub unsafe extern "C" fn fmi2Xxx` per
 /// function of the FMI 2.0 common + Co-Simulation API (Model-Exchange functions are not
-/// exported), each a one-line call into [`abi`]; every symbol's type is checked at compile time
+/// exported), plus `const char* sahc_model_description_xml(void)` (the generated
+/// `modelDescription.xml` with its GUID, which `cargo xtask package` reads), each a one-line call into [`abi`]; every symbol's type is checked at compile time
 /// against the `fmi2XxxTYPE` typedefs of [`types`]. The module carries
 /// `#[allow(unsafe_code)]`, so the invoking crate may `#![deny(unsafe_code)]` (but not
 /// `#![forbid(..)]`, which no inner `allow` can lift). Invoke it once per cdylib.
@@ -52,6 +53,11 @@ macro_rules! export_fmu {
             use $crate::types::*;
             type M = $model;
 
+            /// Not FMI: the generated modelDescription.xml (read by `cargo xtask package`).
+            #[no_mangle]
+            pub unsafe extern "C" fn sahc_model_description_xml() -> *const ::std::os::raw::c_char {
+                a::model_description_xml::<M>()
+            }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const ::std::os::raw::c_char {
                 a::get_types_platform()
