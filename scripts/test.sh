@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# THE test command: set up what is missing, package every FMU, run every Rust test, and check
+# every packaged FMU with third-party tools (fmpy validate + simulate, libcosim).
+# Fresh Debian machine as root: installs libclang-dev etc. with apt-get and creates .venv;
+# a second run skips both. Exits non-zero on the first failing stage, with a summary.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cd "$REPO"
+
+declare -a SUMMARY=()
+T_ALL=$SECONDS
+stage() { # stage <name> <command...>
+    local name=$1; shift
+    local t=$SECONDS
+    log "$name"
+    if "$@"; then
+        SUMMARY+=("ok    $(printf '%4ds' $((SECONDS - t)))  $name")
+    else
+        local rc=$?
+        SUMMARY+=("FAIL  $(printf '%4ds' $((SECONDS - t)))  $name (exit $rc)")
+        report; exit "$rc"
+    fi
+}
+report() {
+    printf '\n==== scripts/test.sh summary (%ds total) ====\n' $((SECONDS - T_ALL))
+    printf '%s\n' "${SUMMARY[@]}"
+}
+
+stage "system packages" ensure_system_packages
+stage "python venv (fmpy, libcosimpy)" ensure_venv
+FMU_DIR="$(target_dir)/fmu"
+stage "cargo xtask package -> $FMU_DIR" cargo xtask package
+# Release: the packaging step has already built every dependency in release, so the tests
+# reuse it (a debug test build would compile the dependency tree a second time).
+stage "cargo test --workspace --release" cargo test --workspace --release
+stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" tests/python/check_fmus.py "$FMU_DIR"
+report
+echo "FMUs: $FMU_DIR"
