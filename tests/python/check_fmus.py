@@ -86,7 +86,9 @@ def main():
         print(f"check_fmus: no .fmu in {fmu_dir} (run `cargo xtask package`)")
         return 1
     from fmpy import read_model_description
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
+    log_output_level(CosimLogLevel.WARNING)  # libcosim/fmilib are chatty at the default level
     failed = 0
     for path in fmus:
         problems = []

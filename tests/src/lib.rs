@@ -81,8 +81,7 @@ impl Workspace {
         v
     }
 
-    /// The packaged FMUs, failing the test (with the command to run) when there are none or when
-    /// an FMU crate has no packaged FMU.
+    /// The packaged FMUs, failing the test (with the command to run) when there are none.
     pub fn require_fmus(&self) -> Vec<PathBuf> {
         let fmus = self.packaged_fmus();
         assert!(
@@ -90,22 +89,21 @@ impl Workspace {
             "no FMU packaged in {}: run `cargo xtask package` first (scripts/test.sh does)",
             self.fmu_dir().display()
         );
-        let missing: Vec<&str> = self
-            .fmu_crates
+        fmus
+    }
+
+    /// FMU crates that have no packaged `.fmu`.
+    pub fn unpackaged_crates(&self) -> Vec<String> {
+        let fmus = self.packaged_fmus();
+        self.fmu_crates
             .iter()
             .filter(|(n, _)| {
                 !fmus
                     .iter()
                     .any(|f| f.file_stem().is_some_and(|s| s == n.as_str()))
             })
-            .map(|(n, _)| n.as_str())
-            .collect();
-        assert!(
-            missing.is_empty(),
-            "FMU crates without a packaged .fmu in {}: {missing:?} — run `cargo xtask package`",
-            self.fmu_dir().display()
-        );
-        fmus
+            .map(|(n, _)| n.clone())
+            .collect()
     }
 }
 

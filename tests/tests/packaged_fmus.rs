@@ -23,8 +23,24 @@ fn all() -> Vec<Unpacked> {
 }
 
 #[test]
+fn every_fmu_crate_is_packaged() {
+    let ws = Workspace::load();
+    assert!(
+        !ws.fmu_crates.is_empty(),
+        "no FMU crate under {}/fmus",
+        ws.root.display()
+    );
+    let missing = ws.unpackaged_crates();
+    assert!(
+        missing.is_empty(),
+        "FMU crates without a packaged .fmu in {}: {missing:?} — run `cargo xtask package`",
+        ws.fmu_dir().display()
+    );
+}
+
+#[test]
 fn archives_have_the_fmi_layout() {
-    for u in all() {
+    for u in all("archives_have_the_fmi_layout") {
         let id = u.md.model_identifier();
         let stem = u.fmu.file_stem().unwrap().to_str().unwrap();
         assert_eq!(
@@ -60,7 +76,7 @@ fn archives_have_the_fmi_layout() {
 #[test]
 fn descriptions_are_valid_and_self_consistent() {
     let mut problems = Vec::new();
-    for u in all() {
+    for u in all("descriptions_are_valid_and_self_consistent") {
         let name = u.fmu.display().to_string();
         for p in modeldesc::validate(&u.md) {
             problems.push(format!("{name}: {p}"));
@@ -167,7 +183,7 @@ fn run(f: &Fmi2, u: &Unpacked, instance: &str) -> Vec<Vec<f64>> {
 
 #[test]
 fn exported_symbols_run_ten_steps_deterministically() {
-    for u in all() {
+    for u in all("exported_symbols_run_ten_steps_deterministically") {
         let name = u.fmu.display().to_string();
         let f = Fmi2::load(&u.so()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(f.version(), "2.0", "{name}: fmi2GetVersion");
@@ -189,7 +205,7 @@ fn exported_symbols_run_ten_steps_deterministically() {
 
 #[test]
 fn wrong_guid_is_refused() {
-    for u in all() {
+    for u in all("wrong_guid_is_refused") {
         let f = Fmi2::load(&u.so()).unwrap_or_else(|e| panic!("{e}"));
         let inst = f.instantiate(
             "wrong_guid",
