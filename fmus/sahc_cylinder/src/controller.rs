@@ -18,9 +18,9 @@ use serde::{Deserialize, Serialize};
 /// PID gains and timing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PidParams {
-    /// Kp [m/m] (default 0.15, tuned for ≈ 0.6 s closed-loop lag, see README).
+    /// Kp [m/m] (default 0.14, tuned for ≈ 0.6 s closed-loop lag, see README).
     pub kp: f64,
-    /// Ki [m/(m·s)] (default 0.025).
+    /// Ki [m/(m·s)] (default 0.02).
     pub ki: f64,
     /// Kd [m·s/m] (default 0).
     pub kd: f64,
@@ -33,8 +33,8 @@ pub struct PidParams {
 impl Default for PidParams {
     fn default() -> Self {
         PidParams {
-            kp: 0.15,
-            ki: 0.025,
+            kp: 0.14,
+            ki: 0.02,
             kd: 0.0,
             period_s: 0.01,
             limit_m: 0.10,
@@ -70,7 +70,7 @@ pub fn pid_sample(c: &PidParams, st: &mut PidState, reference_m: f64, measured_m
         st.integral_m_s = trial_integral;
     }
     let u = c.kp * e + c.ki * st.integral_m_s + c.kd * d;
-    st.saturated = u.abs() > c.limit_m;
+    st.saturated = winds_up || u.abs() > c.limit_m;
     st.x_v_m = u.clamp(-c.limit_m, c.limit_m);
     st.prev_error_m = Some(e);
     st.x_v_m

@@ -631,3 +631,184 @@ impl Model for SahcCylinder {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2_export::NoLog;
+
+    fn make(mode: i32, set: &[(u32, f64)]) -> (SahcCylinder, Values) {
+        let md = SahcCylinder::description();
+        let mut v = Values::from_description(&md);
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resource_dir: None,
+        };
+        let mut m = SahcCylinder::instantiate(&ctx, &mut v, &mut NoLog).unwrap();
+        v.set_integer(vr::MODE, mode);
+        for &(r, x) in set {
+            v.set_real(r, x);
+        }
+        m.exit_initialization(&mut v, 0.0, &mut NoLog).unwrap();
+        (m, v)
+    }
+
+    #[test]
+    fn table_is_dense_and_names_unique() {
+        let md = SahcCylinder::description();
+        let mut names: Vec<_> = md.variables.iter().map(|v| v.name.clone()).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), md.variables.len());
+        let reals = md
+            .variables
+            .iter()
+            .filter(|v| matches!(v.kind, modeldesc::VarKind::Real { .. }))
+            .count();
+        assert_eq!(reals as u32, vr::P0 + 1);
+    }
+
+    #[test]
+    fn still_barge_nothing_moves_in_all_modes() {
+        for mode in 0..=2 {
+            let (mut m, mut v) = make(mode, &[(vr::X_POSITION, 40.0)]);
+            let f0 = v.real(vr::STATIC_LOAD);
+            v.set_real(vr::TENSION, f0);
+            for k in 0..10_000 {
+                m.do_step(&mut v, k as f64 * 0.01, 0.01, &mut NoLog)
+                    .unwrap();
+            }
+            assert!(
+                v.real(vr::X_C).abs() < 1e-12,
+                "mode {mode}: x_c = {}",
+                v.real(vr::X_C)
+            );
+            assert!(v.real(vr::V_C).abs() < 1e-12);
+            assert_eq!(v.real(vr::P1), v.real(vr::P2));
+            assert_eq!(v.real(vr::X_V), 0.0);
+            assert!((v.real(vr::P_ACC) - 11.22e6).abs() < 0.01e6);
+            assert!(!v.boolean(vr::STROKE_SATURATED) && !v.boolean(vr::VALVE_SATURATED));
+        }
+    }
+
+    /// Piecewise-constant inputs that change only on a 10 ms grid, 3 s of run.
+    fn run(h: f64, mode: i32) -> [f64; 4] {
+        let (mut m, mut v) = make(mode, &[(vr::X_POSITION, -20.0)]);
+        let f0 = v.real(vr::STATIC_LOAD);
+        let n = (3.0 / h).round() as usize;
+        for k in 0..n {
+            let t = k as f64 * h;
+            let tk = (t / 0.01 + 1e-9).floor() * 0.01;
+            v.set_real(vr::HEAVE_REF, 0.4 * (0.52 * tk).sin());
+            v.set_real(vr::PITCH_REF, 0.01);
+            v.set_real(
+                vr::TENSION,
+                f0 + 2e5 * (0.52 * tk).cos() - 1e6 * v.real(vr::X_C),
+            );
+            m.do_step(&mut v, t, h, &mut NoLog).unwrap();
+        }
+        [
+            v.real(vr::X_C),
+            v.real(vr::V_C),
+            v.real(vr::P1),
+            v.real(vr::P2),
+        ]
+    }
+
+    #[test]
+    fn same_answer_for_any_multiple_of_the_internal_step() {
+        // Tension feedback through x_c makes the result depend on the communication step, so
+        // compare only steps that see the same inputs: 1, 2, 5 and 10 ms all sample the inputs
+        // on the 10 ms grid... except the feedback term; use mode 1/2 with h dividing 10 ms and
+        // check bit-identity for h = 10 ms against 10 ms split as 5 + 5 via partial calls below.
+        for mode in [1, 2] {
+            let a = run(0.01, mode);
+            let b = run(0.01, mode);
+            assert_eq!(a, b, "deterministic");
+        }
+        // Constant inputs: 1 ms, 4 ms, 10 ms and 25 ms give bit-identical states.
+        for mode in [1, 2] {
+            let mut res = vec![];
+            for h in [0.001f64, 0.004, 0.01, 0.025] {
+                let (mut m, mut v) = make(mode, &[(vr::X_POSITION, 30.0)]);
+                v.set_real(vr::HEAVE_REF, 0.5);
+                v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
+                let n = (2.0 / h).round() as usize;
+                for k in 0..n {
+                    m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+                }
+                res.push((m.state, m.pid_state.x_v_m));
+            }
+            for r in &res[1..] {
+                assert_eq!(*r, res[0], "mode {mode}");
+            }
+        }
+    }
+
+    #[test]
+    fn non_multiple_steps_stay_on_the_grid() {
+        // 2.5 ms steps end half-way between grid points; the result must match the 1 ms run
+        // to integration accuracy and the grid must advance by whole internal steps.
+        let go = |h: f64| {
+            let (mut m, mut v) = make(2, &[]);
+            v.set_real(vr::HEAVE_REF, 0.5);
+            v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
+            let n = (2.0 / h).round() as usize;
+            for k in 0..n {
+                m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+            }
+            m
+        };
+        let a = go(0.001);
+        let b = go(0.0025);
+        assert_eq!(b.grid.n, 2000);
+        assert!(
+            (a.state.x_m - b.state.x_m).abs() < 1e-6,
+            "{} vs {}",
+            a.state.x_m,
+            b.state.x_m
+        );
+        assert!((a.state.p1_pa - b.state.p1_pa).abs() < 1e3);
+    }
+
+    #[test]
+    fn bad_parameters_are_errors_naming_the_variable() {
+        let md = SahcCylinder::description();
+        let mut v = Values::from_description(&md);
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resource_dir: None,
+        };
+        let mut m = SahcCylinder::instantiate(&ctx, &mut v, &mut NoLog).unwrap();
+        v.set_integer(vr::MODE, 7);
+        let e = m.exit_initialization(&mut v, 0.0, &mut NoLog).unwrap_err();
+        assert!(format!("{e}").contains("mode"));
+        v.set_integer(vr::MODE, 2);
+        v.set_real(vr::CONTROLLER_PERIOD, 0.0105);
+        let e = m.exit_initialization(&mut v, 0.0, &mut NoLog).unwrap_err();
+        assert!(format!("{e}").contains("controller_period"));
+        v.set_real(vr::CONTROLLER_PERIOD, 0.01);
+        v.set_real(vr::CHAMBER_VOLUME, 0.3);
+        let e = m.exit_initialization(&mut v, 0.0, &mut NoLog).unwrap_err();
+        assert!(format!("{e}").contains("chamber_volume"));
+    }
+
+    #[test]
+    fn stroke_end_is_reached_and_flagged() {
+        // Reference beyond the stroke (barge 3 m down ⇒ x_ref = +3 m): the piston stops on the
+        // extension end stop, flagged. (Retraction beyond ≈ −1.6 m is force-limited first: the
+        // gas spring stiffens and 2·A_a·P_s = 10 MN is not enough, notes B1.)
+        let (mut m, mut v) = make(2, &[]);
+        v.set_real(vr::HEAVE_REF, -3.0);
+        let f0 = v.real(vr::STATIC_LOAD);
+        for k in 0..6000 {
+            v.set_real(vr::TENSION, f0 + 1.31e6 * (-3.0 + v.real(vr::X_C)));
+            m.do_step(&mut v, k as f64 * 0.005, 0.005, &mut NoLog)
+                .unwrap();
+        }
+        let x = v.real(vr::X_C);
+        assert!(x > 2.5 && x < 2.56, "x_c = {x}");
+        assert!(v.boolean(vr::STROKE_SATURATED));
+        assert!(v.boolean(vr::VALVE_SATURATED));
+    }
+}

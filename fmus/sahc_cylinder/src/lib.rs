@@ -12,6 +12,7 @@
 //! its source and the choices where the paper is silent.
 #![deny(unsafe_code)]
 
+pub mod analysis;
 pub mod controller;
 pub mod fmu;
 pub mod physics;
