@@ -10,16 +10,13 @@ use std::path::PathBuf;
 use workspace_tests::fmi2::{self, Fmi2};
 use workspace_tests::{unpack, Unpacked, Workspace};
 
-fn unpack_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("packaged_fmus")
-}
-
-fn all() -> Vec<Unpacked> {
+/// Every packaged FMU, unpacked into a folder of its own per test (tests run in parallel).
+fn all(test: &str) -> Vec<Unpacked> {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("packaged_fmus")
+        .join(test);
     let ws = Workspace::load();
-    ws.require_fmus()
-        .iter()
-        .map(|f| unpack(f, &unpack_root()))
-        .collect()
+    ws.require_fmus().iter().map(|f| unpack(f, &root)).collect()
 }
 
 #[test]
