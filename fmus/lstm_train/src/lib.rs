@@ -1,0 +1,5 @@
+//! Offline side of the barge-motion predictors: data from `barge_motion`, AR least-squares fit,
+//! LSTM training with candle (paper Sect. 3), evaluation and benchmarks. See `fmus/PREDICTORS.md`.
+
+pub mod data;
+pub mod fit_ar;
