@@ -12,5 +12,8 @@ pub mod stepper;
 
 pub use fmu::WreckDynamics;
 
+#[cfg(test)]
+fmi2_export::conformance_tests!(WreckDynamics);
+
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(WreckDynamics);
