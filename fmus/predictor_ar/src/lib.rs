@@ -141,5 +141,8 @@ mod tests {
     }
 }
 
+#[cfg(test)]
+fmi2_export::conformance_tests!(ArFmu);
+
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(ArFmu);
