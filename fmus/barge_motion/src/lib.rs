@@ -10,11 +10,14 @@
 //! Capytaine's convention (θ_paper = −θ_table).
 #![deny(unsafe_code)]
 
+pub mod fmu;
 pub mod interp;
 pub mod rao;
+pub mod replay;
 pub mod sea;
 pub mod synth;
 
+pub use fmu::BargeMotion;
 pub use rao::{RaoError, RaoTable};
 pub use rustfft::num_complex::Complex64;
 pub use sea::{jonswap, Preset, Role, SeaState, FIG4_PRESETS};
@@ -38,3 +41,9 @@ mod tests {
         assert_eq!(super::lifter_dz(0.5, 0.01, -40.0), 0.5 - 0.4);
     }
 }
+
+#[cfg(test)]
+fmi2_export::conformance_tests!(BargeMotion);
+
+#[cfg(feature = "export")]
+fmi2_export::export_fmu!(BargeMotion);

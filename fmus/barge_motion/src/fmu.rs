@@ -1,0 +1,485 @@
+//! The `barge_motion` FMU (FMI 2.0 Co-Simulation): the variable table and the evaluation of the
+//! barge motion at any communication point. No FFI here; the FMI layer is `fmi2_export`.
+//!
+//! The motion is a pure function of time, built once at `fmi2ExitInitializationMode` from the
+//! parameters: either a JONSWAP synthesis ([`crate::synth`]) on the grid n·synthesis_step,
+//! evaluated between grid points by cubic Hermite interpolation with the exact spectral rates
+//! (C1, no stair steps at any communication step), or a replayed CSV ([`crate::replay`]).
+//! A synthesised record is periodic with period N·synthesis_step (= `duration`), so times beyond
+//! it (and before 0) wrap; a replay outside the file's interval is an error.
+//!
+//! The record sits behind an `Arc`, so FMU-state get/set is a cheap clone. Serialised states
+//! skip the record and keep the resolved configuration; the record is rebuilt on first use after
+//! deserialisation, which gives a bit-identical record because the synthesis is deterministic in
+//! (parameters, seed, RAO file) and a replay re-reads the same file.
+
+use crate::interp::Periodic;
+use crate::rao::RaoTable;
+use crate::replay::ReplaySeries;
+use crate::sea::{fig4_preset, SeaState};
+use crate::synth::{generate, sample_count, BargeSeries};
+use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
+use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Value references (dense from 0 per type).
+pub mod vr {
+    // Real
+    pub const HS: u32 = 0;
+    pub const TP: u32 = 1;
+    pub const GAMMA: u32 = 2;
+    pub const DURATION: u32 = 3;
+    pub const SYNTHESIS_STEP: u32 = 4;
+    pub const LEAD: u32 = 5;
+    pub const HEAVE: u32 = 6;
+    pub const PITCH: u32 = 7;
+    pub const HEAVE_RATE: u32 = 8;
+    pub const PITCH_RATE: u32 = 9;
+    pub const HEAVE_ORACLE: u32 = 10;
+    pub const PITCH_ORACLE: u32 = 11;
+    pub const WAVE: u32 = 12;
+    // Integer
+    pub const PRESET: u32 = 0;
+    pub const SEED: u32 = 1;
+    pub const SOURCE: u32 = 2;
+    // String
+    pub const SERIES_FILE: u32 = 0;
+    pub const RAO_FILE: u32 = 1;
+}
+
+/// Where the motion comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Source {
+    /// JONSWAP synthesis through the RAO table at `rao_path`.
+    Synthesis {
+        sea: SeaState,
+        seed: u64,
+        duration_s: f64,
+        dt_s: f64,
+        rao_path: PathBuf,
+    },
+    /// Replay of the CSV at this path.
+    Replay { series_path: PathBuf },
+}
+
+/// The resolved configuration (read from the parameters at exit_initialization).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    pub source: Source,
+    /// Oracle lead τ [s]: the `*_oracle` outputs show the motion at t + τ.
+    pub lead_s: f64,
+}
+
+/// The built motion record.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Record {
+    Synth(BargeSeries),
+    Replay(ReplaySeries),
+}
+
+/// Motion at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    pub heave_m: f64,
+    pub heave_rate: f64,
+    pub pitch_rad: f64,
+    pub pitch_rate: f64,
+    pub wave_m: f64,
+}
+
+impl Config {
+    /// Build the record (synthesis or file read). Deterministic.
+    pub fn build(&self) -> Result<Record, ModelError> {
+        match &self.source {
+            Source::Synthesis {
+                sea,
+                seed,
+                duration_s,
+                dt_s,
+                rao_path,
+            } => {
+                let rao = RaoTable::from_csv(rao_path)
+                    .map_err(|e| ModelError::Error(format!("rao_file: {e}")))?;
+                let s = generate(sea, &rao, *seed, *duration_s, *dt_s);
+                if s.is_empty() {
+                    return Err(ModelError::Error(format!(
+                        "duration/synthesis_step: {duration_s} s / {dt_s} s gives no valid record"
+                    )));
+                }
+                Ok(Record::Synth(s))
+            }
+            Source::Replay { series_path } => ReplaySeries::from_csv(series_path)
+                .map(Record::Replay)
+                .map_err(|e| ModelError::Error(format!("series_file: {e}"))),
+        }
+    }
+}
+
+impl Record {
+    /// Motion at time `t` [s]: synthesised records wrap (periodic); replay errors outside the file.
+    pub fn eval(&self, t: f64) -> Result<Motion, ModelError> {
+        match self {
+            Record::Synth(s) => {
+                let p = |y: &[f64], dy: &[f64]| {
+                    Periodic {
+                        dt_s: s.dt_s,
+                        y,
+                        dy,
+                    }
+                    .eval(t)
+                    .ok_or_else(|| {
+                        ModelError::Error(format!(
+                            "barge_motion: cannot evaluate the record at t = {t} s"
+                        ))
+                    })
+                };
+                let (heave_m, heave_rate) = p(&s.heave_m, &s.heave_rate)?;
+                let (pitch_rad, pitch_rate) = p(&s.pitch_rad, &s.pitch_rate)?;
+                let (wave_m, _) = p(&s.wave_m, &s.wave_rate)?;
+                Ok(Motion {
+                    heave_m,
+                    heave_rate,
+                    pitch_rad,
+                    pitch_rate,
+                    wave_m,
+                })
+            }
+            Record::Replay(r) => {
+                let x = r
+                    .eval(t)
+                    .map_err(|e| ModelError::Error(format!("series_file: {e}")))?;
+                Ok(Motion {
+                    heave_m: x.heave_m,
+                    heave_rate: x.heave_rate,
+                    pitch_rad: x.pitch_rad,
+                    pitch_rate: x.pitch_rate,
+                    wave_m: x.wave_m,
+                })
+            }
+        }
+    }
+}
+
+/// The FMU model.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct BargeMotion {
+    /// The unpacked FMU's resources directory (relative file parameters resolve against it).
+    pub resource_dir: Option<PathBuf>,
+    /// Set at exit_initialization.
+    pub config: Option<Config>,
+    /// The record; skipped in serialised states and rebuilt from `config` on first use.
+    #[serde(skip)]
+    record: Option<Arc<Record>>,
+}
+
+fn resolve(name: &str, file: &str, resource_dir: Option<&Path>) -> Result<PathBuf, ModelError> {
+    let f = file.trim();
+    if f.is_empty() {
+        return Err(ModelError::Error(format!(
+            "{name}: expected a file name, found an empty string"
+        )));
+    }
+    let p = PathBuf::from(f);
+    if p.is_absolute() {
+        return Ok(p);
+    }
+    match resource_dir {
+        Some(d) => Ok(d.join(p)),
+        None => Err(ModelError::Error(format!(
+            "{name}: relative path '{f}' but the importer gave no resource location"
+        ))),
+    }
+}
+
+fn finite_in(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, ModelError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(ModelError::Error(format!(
+            "{name}: expected {lo} <= {name} <= {hi} {unit}, found {v}"
+        )))
+    }
+}
+
+impl BargeMotion {
+    /// A model for in-process use (no FMI), with a configuration already resolved.
+    pub fn from_config(config: Config) -> Result<Self, ModelError> {
+        let rec = config.build()?;
+        Ok(BargeMotion {
+            resource_dir: None,
+            config: Some(config),
+            record: Some(Arc::new(rec)),
+        })
+    }
+
+    /// Read and check the parameters.
+    pub fn read_config(values: &Values, resource_dir: Option<&Path>) -> Result<Config, ModelError> {
+        let lead_s = finite_in("lead", values.real(vr::LEAD), -1e6, 1e6, "s")?;
+        let source = match values.integer(vr::SOURCE) {
+            0 => {
+                let preset = values.integer(vr::PRESET);
+                let seed_param = values.integer(vr::SEED);
+                let (sea, seed) = match preset {
+                    0 => {
+                        let sea = SeaState {
+                            hs_m: finite_in("hs", values.real(vr::HS), 0.0, 30.0, "m")?,
+                            tp_s: finite_in("tp", values.real(vr::TP), 1.0, 40.0, "s")?,
+                            gamma: finite_in("gamma", values.real(vr::GAMMA), 1.0, 20.0, "")?,
+                        };
+                        (sea, seed_param as i64 as u64)
+                    }
+                    i => {
+                        let p = u32::try_from(i).ok().and_then(fig4_preset).ok_or_else(|| {
+                            ModelError::Error(format!(
+                                "preset: expected 0 (custom) or 1..9 (Fig. 4), found {i}"
+                            ))
+                        })?;
+                        let seed = if seed_param == 0 {
+                            p.seed
+                        } else {
+                            seed_param as i64 as u64
+                        };
+                        (p.sea, seed)
+                    }
+                };
+                let duration_s = finite_in("duration", values.real(vr::DURATION), 1e-3, 1e7, "s")?;
+                let dt_s = finite_in(
+                    "synthesis_step",
+                    values.real(vr::SYNTHESIS_STEP),
+                    1e-4,
+                    10.0,
+                    "s",
+                )?;
+                match sample_count(duration_s, dt_s) {
+                    Some(n) if n <= (1 << 24) => {}
+                    _ => {
+                        return Err(ModelError::Error(format!(
+                            "duration/synthesis_step: expected 4 to 16,777,216 samples, found {duration_s} s / {dt_s} s"
+                        )))
+                    }
+                }
+                let rao_path = resolve("rao_file", values.string(vr::RAO_FILE), resource_dir)?;
+                Source::Synthesis {
+                    sea,
+                    seed,
+                    duration_s,
+                    dt_s,
+                    rao_path,
+                }
+            }
+            1 => Source::Replay {
+                series_path: resolve("series_file", values.string(vr::SERIES_FILE), resource_dir)?,
+            },
+            s => {
+                return Err(ModelError::Error(format!(
+                    "source: expected 0 (synthesis) or 1 (replay), found {s}"
+                )))
+            }
+        };
+        Ok(Config { source, lead_s })
+    }
+
+    fn record(&mut self) -> Result<Arc<Record>, ModelError> {
+        if let Some(r) = &self.record {
+            return Ok(r.clone());
+        }
+        let cfg = self
+            .config
+            .as_ref()
+            .ok_or_else(|| ModelError::Error("barge_motion: not initialised".into()))?;
+        let r = Arc::new(cfg.build()?);
+        self.record = Some(r.clone());
+        Ok(r)
+    }
+
+    /// Motion at `t` and the oracle motion at t + lead.
+    pub fn eval(&mut self, t: f64) -> Result<(Motion, Motion), ModelError> {
+        let rec = self.record()?;
+        let lead = self.config.as_ref().map(|c| c.lead_s).unwrap_or(0.0);
+        let now = rec.eval(t)?;
+        let ahead = if lead == 0.0 {
+            now
+        } else {
+            rec.eval(t + lead).map_err(|e| {
+                ModelError::Error(format!("heave_oracle/pitch_oracle (lead {lead} s): {e}"))
+            })?
+        };
+        Ok((now, ahead))
+    }
+
+    fn write_outputs(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError> {
+        let (m, o) = self.eval(t)?;
+        values.set_real(vr::HEAVE, m.heave_m);
+        values.set_real(vr::PITCH, m.pitch_rad);
+        values.set_real(vr::HEAVE_RATE, m.heave_rate);
+        values.set_real(vr::PITCH_RATE, m.pitch_rate);
+        values.set_real(vr::HEAVE_ORACLE, o.heave_m);
+        values.set_real(vr::PITCH_ORACLE, o.pitch_rad);
+        values.set_real(vr::WAVE, m.wave_m);
+        Ok(())
+    }
+}
+
+impl Model for BargeMotion {
+    fn description() -> ModelDescription {
+        use Causality::{Output, Parameter};
+        use Variability::{Continuous, Fixed};
+        let mut b = Builder::new(
+            "barge_motion",
+            "Salvage barge heave and pitch in head seas (Zhang et al. 2023, Sect. 2.3): JONSWAP synthesis through Capytaine RAOs, or CSV replay",
+        );
+        b.default_experiment(0.0, 2000.0, 0.1);
+        b.integer(vr::PRESET, "preset", Parameter, Fixed)
+            .start_int(5)
+            .min(0.0)
+            .max(9.0)
+            .describe("0 = custom sea state (hs, tp, gamma); 1..9 = Fig. 4: Tp 8/12/16 s x Hs 1/3/5 m, 5 = Hs 3 m / Tp 12 s (test set)");
+        b.real(vr::HS, "hs", Parameter, Fixed)
+            .unit("m")
+            .start(3.0)
+            .min(0.0)
+            .describe("Significant wave height (preset 0 only)");
+        b.real(vr::TP, "tp", Parameter, Fixed)
+            .unit("s")
+            .start(12.0)
+            .min(1.0)
+            .describe("JONSWAP peak period (preset 0 only)");
+        b.real(vr::GAMMA, "gamma", Parameter, Fixed)
+            .start(3.3)
+            .min(1.0)
+            .describe("JONSWAP peak enhancement factor (preset 0 only)");
+        b.integer(vr::SEED, "seed", Parameter, Fixed)
+            .start_int(0)
+            .describe(
+                "Phase seed (ChaCha8); with a preset, 0 = the preset's own seed (= its index)",
+            );
+        b.real(vr::DURATION, "duration", Parameter, Fixed)
+            .unit("s")
+            .start(2000.0)
+            .min(0.0)
+            .describe(
+                "Synthesised record length = its period (times beyond wrap); Sect. 2.3: 2000 s",
+            );
+        b.real(vr::SYNTHESIS_STEP, "synthesis_step", Parameter, Fixed)
+            .unit("s")
+            .start(0.1)
+            .min(0.0)
+            .describe("Synthesis grid; outputs are cubic-Hermite interpolated between grid points (Sect. 2.3: 0.1 s)");
+        b.integer(vr::SOURCE, "source", Parameter, Fixed)
+            .start_int(0)
+            .min(0.0)
+            .max(1.0)
+            .describe("0 = JONSWAP synthesis, 1 = replay series_file");
+        b.string(vr::SERIES_FILE, "series_file", Parameter, Fixed)
+            .start_str("")
+            .describe("CSV with columns time [s], heave [m], pitch [rad, positive raises +x] (optional wave [m]); relative to resources/ unless absolute");
+        b.string(vr::RAO_FILE, "rao_file", Parameter, Fixed)
+            .start_str("barge_rao.csv")
+            .describe("RAO table (Capytaine convention), relative to resources/ unless absolute");
+        b.real(vr::LEAD, "lead", Parameter, Fixed)
+            .unit("s")
+            .start(0.0)
+            .describe("Oracle shift tau: *_oracle = true motion at t + tau (positive = future, negative = lag)");
+        let outs: [(u32, &str, &str, &str); 7] = [
+            (
+                vr::HEAVE,
+                "heave",
+                "m",
+                "Barge heave at the CoG, positive up",
+            ),
+            (
+                vr::PITCH,
+                "pitch",
+                "rad",
+                "Barge pitch, paper Eq. 3 convention (positive raises the +x end)",
+            ),
+            (vr::HEAVE_RATE, "heave_rate", "m/s", "d(heave)/dt"),
+            (vr::PITCH_RATE, "pitch_rate", "rad/s", "d(pitch)/dt"),
+            (
+                vr::HEAVE_ORACLE,
+                "heave_oracle",
+                "m",
+                "True heave at t + lead",
+            ),
+            (
+                vr::PITCH_ORACLE,
+                "pitch_oracle",
+                "rad",
+                "True pitch at t + lead",
+            ),
+            (
+                vr::WAVE,
+                "wave",
+                "m",
+                "Incident wave elevation at the barge centre (0 in replay without a wave column)",
+            ),
+        ];
+        for (r, n, u, d) in outs {
+            let v = b
+                .real(r, n, Output, Continuous)
+                .unit(u)
+                .depends_on(&[])
+                .describe(d);
+            if u.starts_with("rad") {
+                v.display_unit(if u == "rad" { "deg" } else { "deg/s" });
+            }
+        }
+        b.finish()
+    }
+
+    fn instantiate(
+        ctx: &InstantiateContext,
+        _values: &mut Values,
+        _log: &mut dyn Log,
+    ) -> Result<Self, ModelError> {
+        Ok(BargeMotion {
+            resource_dir: ctx.resource_dir.map(Path::to_path_buf),
+            config: None,
+            record: None,
+        })
+    }
+
+    fn exit_initialization(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        let cfg = Self::read_config(values, self.resource_dir.as_deref())?;
+        self.record = Some(Arc::new(cfg.build()?));
+        let msg = match &cfg.source {
+            Source::Synthesis { sea, seed, duration_s, dt_s, rao_path } => format!(
+                "JONSWAP Hs {} m, Tp {} s, gamma {}, seed {seed}, {duration_s} s at {dt_s} s (periodic), RAO {}",
+                sea.hs_m,
+                sea.tp_s,
+                sea.gamma,
+                rao_path.display()
+            ),
+            Source::Replay { series_path } => format!("replay {}", series_path.display()),
+        };
+        self.config = Some(cfg);
+        log.log(LogLevel::Ok, "logEvents", &msg);
+        if let Some(Record::Replay(r)) = self.record.as_deref() {
+            if r.wave_m.is_none() {
+                log.log(
+                    LogLevel::Warning,
+                    "logStatusWarning",
+                    "series_file has no 'wave' column: output wave = 0",
+                );
+            }
+        }
+        self.write_outputs(values, t)
+    }
+
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        _log: &mut dyn Log,
+    ) -> Result<(), ModelError> {
+        self.write_outputs(values, t + h)
+    }
+}
