@@ -35,12 +35,16 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Res<&'a [T]> {
             "{what} is null but {n} elements were announced"
         )));
     }
-    if (p as usize) % std::mem::align_of::<T>() != 0 {
+    #[allow(clippy::manual_is_multiple_of)] // is_multiple_of needs Rust 1.87; MSRV is 1.80
+    let misaligned = (p as usize) % std::mem::align_of::<T>() != 0;
+    if misaligned {
         return Err(error(format!("{what} is not aligned for its element type")));
     }
-    if n.checked_mul(std::mem::size_of::<T>())
-        .map_or(true, |b| b > isize::MAX as usize)
-    {
+    let too_big = match n.checked_mul(std::mem::size_of::<T>()) {
+        Some(b) => b > isize::MAX as usize,
+        None => true,
+    };
+    if too_big {
         return Err(error(format!(
             "{what}: {n} elements is more than memory can hold"
         )));
@@ -323,7 +327,7 @@ pub unsafe extern "C" fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     unsafe {
         guard::<M>(c, Func::SetDebugLogging, |inst| {
-            let mut names = Vec::with_capacity(n_categories);
+            let mut names = Vec::with_capacity(n_categories.min(1024));
             if n_categories > 0 {
                 let cats = slice(categories, n_categories, "categories[]")?;
                 for (i, &p) in cats.iter().enumerate() {
@@ -459,7 +463,7 @@ fn refresh<M: Model>(inst: &mut Instance<M>) -> Res<()> {
     Ok(())
 }
 
-fn lookup<'d>(desc: &'d Described, t: VarType, vr: u32) -> Res<&'d ScalarVariable> {
+fn lookup(desc: &Described, t: VarType, vr: u32) -> Res<&ScalarVariable> {
     desc.var(t, vr).ok_or_else(|| {
         error(format!(
             "unknown value reference {vr} for type {} (this model has {} {} value reference slots)",
@@ -596,7 +600,7 @@ pub unsafe extern "C" fn get_string<M: Model>(
             let out = slice_mut(value, nvr, "value[]")?;
             refresh(inst)?;
             let desc = inst.desc;
-            let mut keep = Vec::with_capacity(nvr);
+            let mut keep = Vec::with_capacity(nvr.min(1024));
             for &r in vrs {
                 let var = lookup(desc, VarType::String, r)?;
                 let s = inst
@@ -671,6 +675,7 @@ fn range_check(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 /// Shared body of the four setters: validate every value first, then write all (so a failed
 /// call changes nothing).
 unsafe fn set_values<M: Model, T: Copy>(
@@ -692,7 +697,7 @@ unsafe fn set_values<M: Model, T: Copy>(
             let vals = slice(value, nvr, "value[]")?;
             let desc = inst.desc;
             let mut warnings = Vec::new();
-            let mut targets = Vec::with_capacity(nvr);
+            let mut targets = Vec::with_capacity(nvr.min(1024));
             for (&r, &x) in vrs.iter().zip(vals.iter()) {
                 let var = lookup(desc, t, r)?;
                 check_settable(var, inst.state)?;
@@ -833,7 +838,7 @@ pub unsafe extern "C" fn set_string<M: Model>(
             let vrs = slice(vr, nvr, "vr[]")?;
             let vals = slice(value, nvr, "value[]")?;
             let desc = inst.desc;
-            let mut targets = Vec::with_capacity(nvr);
+            let mut targets = Vec::with_capacity(nvr.min(1024));
             for (i, (&r, &p)) in vrs.iter().zip(vals.iter()).enumerate() {
                 let var = lookup(desc, VarType::String, r)?;
                 check_settable(var, inst.state)?;

@@ -8,7 +8,9 @@
 //! documents the count for this crate's test model.
 //!
 //! This is test code: it asserts (panics) on failure, which is its job.
-#![allow(clippy::missing_safety_doc, clippy::too_many_lines)]
+// The harness takes `fmi2Component`s as plain pointers: it is test support, and every
+// component it is handed is one it created itself.
+#![allow(clippy::missing_safety_doc, clippy::not_unsafe_ptr_arg_deref)]
 
 use crate::abi;
 use crate::describe::{described, Described};
@@ -192,6 +194,11 @@ impl<M: Model> Harness<M> {
             h,
             _m: PhantomData,
         }
+    }
+
+    /// The recording callback struct (alive as long as the harness).
+    pub fn callbacks_ptr(&self) -> *const fmi2CallbackFunctions {
+        &*self.callbacks
     }
 
     /// Messages logged since the last call.

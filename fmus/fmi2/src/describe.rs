@@ -125,7 +125,7 @@ pub fn described<M: Model>() -> &'static Described {
     }
     // Computed outside the lock: a panicking description() must not poison the cache.
     let d: &'static Described = Box::leak(Box::new(Described::new(M::description())));
-    *cache
+    cache
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .entry(key)

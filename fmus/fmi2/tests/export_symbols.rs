@@ -30,6 +30,7 @@ mod c_side {
 
     #[test]
     fn exported_do_step_is_the_abi_function() {
+        fmi2_export::log::capture_orphan_messages();
         use super::__fmi2_export_symbols as s;
         let f: fmi2DoStepTYPE = s::fmi2DoStep;
         // null instance through the exported symbol: an error, no crash

@@ -35,6 +35,8 @@ impl Model for Lag {
         b.default_experiment(0.0, 10.0, 0.1);
         b.real(U, "u", C::Input, V::Continuous)
             .start(0.0)
+            .min(-100.0)
+            .max(100.0)
             .describe("input");
         b.real(Y, "y", C::Output, V::Continuous)
             .depends_on(&[])
