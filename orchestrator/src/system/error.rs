@@ -30,14 +30,20 @@ pub enum SystemError {
         element: String,
         message: String,
     },
-    /// A component's `.fmu` does not exist.
-    #[error("{file}:{line}: component {instance}: FMU {} not found (source=\"{source_attr}\")", path.display())]
+    /// A component's `.fmu` does not exist: not at `path` (where `source` points), nor by file
+    /// name in any of `searched` ([`super::LoadOptions::fmu_dirs`]).
+    #[error(
+        "{file}:{line}: component {instance}: FMU source=\"{source_attr}\" not found at {}{}",
+        path.display(),
+        searched_text(searched)
+    )]
     MissingFmu {
         file: String,
         line: usize,
         instance: String,
         source_attr: String,
         path: PathBuf,
+        searched: Vec<PathBuf>,
     },
     /// A referenced file other than an FMU (an `.ssv` parameter set) could not be read.
     #[error("{file}:{line}: <{element}>: cannot read {}: {source}", path.display())]
@@ -124,6 +130,14 @@ impl fmt::Display for Problem {
             None => write!(f, "{}: {}", self.file, self.message),
         }
     }
+}
+
+fn searched_text(dirs: &[PathBuf]) -> String {
+    if dirs.is_empty() {
+        return " (no FMU directory given: set SAHC_FMU_DIR or LoadOptions::fmu_dirs)".into();
+    }
+    let d: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+    format!(" nor in {}", d.join(", "))
 }
 
 struct ProblemList<'a>(&'a [Problem]);

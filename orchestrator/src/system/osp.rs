@@ -217,6 +217,7 @@ pub fn parse(
                         instance: name.to_string(),
                         source_attr: src.to_string(),
                         path: resolve_source(dir, src),
+                        searched: opts.fmu_dirs.clone(),
                     })
                 }
             };

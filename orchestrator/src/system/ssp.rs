@@ -495,6 +495,7 @@ fn parse_ssd(
                     instance: name.to_string(),
                     source_attr: src.to_string(),
                     path: files.path(src),
+                    searched: opts.fmu_dirs.clone(),
                 })?;
             refs.fmus.push((name.to_string(), src.to_string(), el.line));
             if let Some(cs) = el.child(NS_SSD, "Connectors") {
@@ -921,7 +922,8 @@ pub fn pack(
                 line: *line,
                 instance: instance.clone(),
                 source_attr: src.clone(),
-                path: fmu_dir.join(Path::new(&name).file_name().unwrap_or_default()),
+                path: resolve_source(&dir, src),
+                searched: vec![fmu_dir.to_path_buf()],
             })?;
             let data = fs::read(&path).map_err(|e| SystemError::Io {
                 file: path.display().to_string(),
