@@ -17,7 +17,7 @@
 //!   compared even with a `LinearTransformation` (the project keeps SI at every boundary);
 //! - an input is the end of at most one connection;
 //! - a value is given only to a `parameter` (not `constant`) or an `input`, with the
-//!   variable's type (no Integer for a Real);
+//!   variable's type (no Integer for a Real), and in its unit when the `.ssv` states one;
 //! - SSD connectors name variables of the FMU, with a `kind` equal to the causality and the
 //!   same type and unit; a component that declares connectors is connected only through them;
 //! - decimations are ≥ 1, the base step (if given) is positive and finite.
@@ -258,6 +258,25 @@ pub fn check_with(
                         type_name(want),
                         type_name(got),
                         value_text(value)
+                    ),
+                );
+            }
+        }
+    }
+
+    // Units given with parameter values (`<ssv:Real value unit>`).
+    if let Some(d) = detail {
+        for (inst, var, unit, l) in &d.parameter_units {
+            let Some(v) = md_of.get(inst.as_str()).and_then(|md| md.variable(var)) else {
+                continue;
+            };
+            if v.kind.var_type() == VarType::Real && !units_agree(Some(unit), v.kind.unit()) {
+                cx.push(
+                    ProblemKind::UnitMismatch,
+                    Some((l.file.as_str(), l.line)),
+                    format!(
+                        "value for {inst}.{var}: unit {} expected, found {unit}",
+                        unit_str(v.kind.unit())
                     ),
                 );
             }

@@ -129,6 +129,8 @@ pub struct Detail {
     pub connections: Vec<(Endpoint, Endpoint, Loc)>,
     /// Location of each value given: (instance, variable, where), in the order applied.
     pub parameters: Vec<(String, String, Loc)>,
+    /// The `unit` an `.ssv` gives with a Real value: (instance, variable, unit, where).
+    pub parameter_units: Vec<(String, String, String, Loc)>,
     /// SSD connectors, in document order (empty for OSP).
     pub connectors: Vec<Connector>,
     /// Instances that declare an `<ssd:Connectors>` list (their connections must use them).

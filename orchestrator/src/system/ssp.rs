@@ -151,8 +151,8 @@ fn loc(file: &str, el: &Element) -> Loc {
     }
 }
 
-/// One value read from a parameter set, with where it was.
-type Param = (String, Value, Loc);
+/// One value read from a parameter set: name, value, where, and the `unit` of an `ssv:Real`.
+pub type Param = (String, Value, Loc, Option<String>);
 
 /// Read the `<ssv:Parameter>`s of a `<ssv:ParameterSet>` element.
 fn parameter_set(file: &str, set: &Element) -> Result<Vec<Param>, SystemError> {
@@ -201,14 +201,19 @@ fn parameter_set(file: &str, set: &Element) -> Result<Vec<Param>, SystemError> {
                     ))
                 }
             };
-            out.push((name.to_string(), value, loc(file, p)));
+            let unit = if v.name == "Real" {
+                v.attr("unit").map(str::to_string)
+            } else {
+                None
+            };
+            out.push((name.to_string(), value, loc(file, p), unit));
         }
     }
     Ok(out)
 }
 
 /// Read one `.ssv` file's text.
-pub fn parse_ssv(file: &str, text: &str) -> Result<Vec<(String, Value, Loc)>, SystemError> {
+pub fn parse_ssv(file: &str, text: &str) -> Result<Vec<Param>, SystemError> {
     let root = xml::parse(file, text)?;
     parameter_set(file, &root)
 }
@@ -291,9 +296,9 @@ fn bindings(
         };
         let prefix = b.attr("prefix").unwrap_or("");
         out.extend(
-            params
-                .into_iter()
-                .filter_map(|(n, v, l)| n.strip_prefix(prefix).map(|s| (s.to_string(), v, l))),
+            params.into_iter().filter_map(|(n, v, l, u)| {
+                n.strip_prefix(prefix).map(|s| (s.to_string(), v, l, u))
+            }),
         );
     }
     Ok(out)
@@ -346,7 +351,7 @@ pub fn apply_parameter_set(
     })?;
     let mut components = sys.components.clone();
     let mut applied = Vec::new();
-    for (full, value, l) in parse_ssv(&file, &text)? {
+    for (full, value, l, _) in parse_ssv(&file, &text)? {
         let (i, v) = assign_system_parameter(&mut components, &full, value, &l)?;
         applied.push((i, v, l));
     }
@@ -509,7 +514,12 @@ fn parse_ssd(
             }
             let mut parameters = Vec::new();
             for pb in el.children_named(NS_SSD, "ParameterBindings") {
-                for (var, value, l) in bindings(file, pb, files, &mut refs.ssvs)? {
+                for (var, value, l, unit) in bindings(file, pb, files, &mut refs.ssvs)? {
+                    if let Some(u) = unit {
+                        detail
+                            .parameter_units
+                            .push((name.to_string(), var.clone(), u, l.clone()));
+                    }
                     detail.parameters.push((name.to_string(), var.clone(), l));
                     parameters.push((var, value));
                 }
@@ -526,8 +536,13 @@ fn parse_ssd(
 
     // System-level parameter bindings: `instance.variable`.
     for pb in system.children_named(NS_SSD, "ParameterBindings") {
-        for (full, value, l) in bindings(file, pb, files, &mut refs.ssvs)? {
+        for (full, value, l, unit) in bindings(file, pb, files, &mut refs.ssvs)? {
             let (instance, var) = assign_system_parameter(&mut components, &full, value, &l)?;
+            if let Some(u) = unit {
+                detail
+                    .parameter_units
+                    .push((instance.clone(), var.clone(), u, l.clone()));
+            }
             detail.parameters.push((instance, var, l));
         }
     }

@@ -388,7 +388,7 @@ fn all_problems_are_collected() {
     for (kind, needle) in [
         (
             DuplicateInstance,
-            "many_problems.ssd:33: instance rope: declared more than once",
+            "many_problems.ssd:34: instance rope: declared more than once",
         ),
         (
             CausalityMismatch,
@@ -421,6 +421,10 @@ fn all_problems_are_collected() {
         (
             UnknownVariable,
             "value for crane.no_such: crane has no variable no_such",
+        ),
+        (
+            UnitMismatch,
+            "many_problems.ssd:26: value for crane.x_position: unit m expected, found deg",
         ),
         (
             InputConnectedTwice,
