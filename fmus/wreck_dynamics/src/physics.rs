@@ -281,9 +281,29 @@ mod tests {
                 (t_num - t_closed).abs() < 1e-4 * t_closed,
                 "{variant:?}: {t_num} vs {t_closed}"
             );
-            // Pitch closed form 2π√(k_add I/(k_s Σx²))
+            // Pitch: closed form 2π√(k_add·I/(k_s·Σx²)), small amplitude.
             let tp = 2.0 * std::f64::consts::PI * (p.dynamic_inertia() / (KS * 6000.0)).sqrt();
-            assert!(tp > 3.5 && tp < 4.9);
+            let mut s = State {
+                pitch_rad: 1e-4,
+                ..State::default()
+            };
+            let mut cr = vec![];
+            for n in 0..40_000 {
+                let s1 = rk4_step_with(&p, &s, h, locked_loads);
+                if s.pitch_rate_rad_s > 0.0 && s1.pitch_rate_rad_s <= 0.0 {
+                    let frac = s.pitch_rate_rad_s / (s.pitch_rate_rad_s - s1.pitch_rate_rad_s);
+                    cr.push(n as f64 * h + frac * h);
+                }
+                s = s1;
+            }
+            let tp_num = (cr[cr.len() - 1] - cr[0]) / (cr.len() - 1) as f64;
+            eprintln!(
+                "{variant:?}: heave period {t_num:.5} s (closed {t_closed:.5}), pitch {tp_num:.5} s (closed {tp:.5})"
+            );
+            assert!(
+                (tp_num - tp).abs() < 1e-4 * tp,
+                "{variant:?}: pitch {tp_num} vs {tp}"
+            );
         }
     }
 
@@ -306,6 +326,7 @@ mod tests {
             let e = kinetic_energy(&p, &s) + spring_energy(&s);
             worst = worst.max(((e - e0) / e0).abs());
         }
+        eprintln!("energy drift over 200 s at h = 5 ms: {worst:.2e}");
         assert!(worst < 1e-6, "relative energy drift {worst}");
     }
 
