@@ -44,14 +44,16 @@ pub use state::{Func, State};
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
+        // Named at the call site, so the type resolves there (no glob import into the module).
+        #[doc(hidden)]
+        type __Fmi2ExportModel = $model;
+
         #[doc(hidden)]
         #[allow(unsafe_code, non_snake_case, unused_unsafe, clippy::missing_safety_doc)]
         pub mod __fmi2_export_symbols {
-            #[allow(unused_imports)]
-            use super::*;
             use $crate::abi as a;
             use $crate::types::*;
-            type M = $model;
+            type M = super::__Fmi2ExportModel;
 
             /// Not FMI: the generated modelDescription.xml (read by `cargo xtask package`).
             #[no_mangle]
