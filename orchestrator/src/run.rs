@@ -84,7 +84,15 @@ pub fn parse_endpoint(s: &str) -> Result<(String, String), String> {
 
 /// Load each distinct FMU once and instantiate every component from it.
 pub fn instantiate(sys: &SystemStructure) -> Result<Vec<Box<dyn Slave>>, ExecError> {
-    let mut libs: BTreeMap<PathBuf, Arc<FmuLibrary>> = BTreeMap::new();
+    instantiate_cached(sys, &mut BTreeMap::new())
+}
+
+/// [`instantiate`] with a cache of loaded libraries (by `.fmu` path) that outlives the call:
+/// later executions reuse the unpacked FMUs.
+pub fn instantiate_cached(
+    sys: &SystemStructure,
+    libs: &mut BTreeMap<PathBuf, Arc<FmuLibrary>>,
+) -> Result<Vec<Box<dyn Slave>>, ExecError> {
     let mut slaves: Vec<Box<dyn Slave>> = Vec::with_capacity(sys.components.len());
     for c in &sys.components {
         let lib = match libs.get(&c.fmu) {

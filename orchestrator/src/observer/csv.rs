@@ -1,5 +1,5 @@
 //! CSV recorder, fmpy-style: header `"time","<instance>.<variable>",...`, one row per recorded
-//! communication point, numbers in Rust's shortest round-trip form (bit-exact re-reading).
+//! communication point, numbers in Rust's shortest round-trip form (`{:?}`: `0.005`, `4.78e-6`, bit-exact re-reading).
 //! Recording decimation: every `every`-th base step (1 = all). Written atomically.
 
 use super::atomic::AtomicFile;
@@ -58,9 +58,9 @@ impl Observer for CsvRecorder {
         }
         use std::fmt::Write as _;
         self.line.clear();
-        let _ = write!(self.line, "{t}");
+        let _ = write!(self.line, "{t:?}");
         for v in row {
-            let _ = write!(self.line, ",{v}");
+            let _ = write!(self.line, ",{v:?}");
         }
         self.line.push('\n');
         let line = std::mem::take(&mut self.line);

@@ -1,0 +1,153 @@
+//! The packaged project FMUs (target/fmu/*.fmu from `cargo xtask package`) in the salvage
+//! system examples/salvage/oracle.ssd: runs, restarts bit-identically, both algorithms.
+//! Skipped (with a note) when the FMUs have not been packaged.
+
+use orchestrator::algorithm::AlgorithmKind;
+use orchestrator::run::{instantiate, instantiate_cached, run_system, RunOptions};
+use orchestrator::system::{load_with, LoadOptions, SystemStructure};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn fmu_dir() -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let d = target.join("fmu");
+    let need = [
+        "barge_motion",
+        "sahc_cylinder",
+        "sling_set",
+        "wreck_dynamics",
+        "sensor_filter",
+    ];
+    if need.iter().all(|n| d.join(format!("{n}.fmu")).is_file()) {
+        Some(d)
+    } else {
+        eprintln!(
+            "SKIPPED: packaged FMUs not found in {} (run `cargo xtask package`)",
+            d.display()
+        );
+        None
+    }
+}
+
+fn oracle() -> Option<SystemStructure> {
+    let d = fmu_dir()?;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/oracle.ssd");
+    let opts = LoadOptions {
+        fmu_dirs: vec![d],
+        require_fmus: true,
+    };
+    Some(load_with(&path, &opts).expect("load oracle.ssd").system)
+}
+
+fn read(p: &Path) -> Vec<String> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect()
+}
+
+fn col(lines: &[String], name: &str) -> Vec<f64> {
+    let k = lines[0]
+        .split(',')
+        .position(|c| c == format!("\"{name}\""))
+        .expect("column");
+    lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn salvage_system_runs_with_both_algorithms() {
+    let Some(sys) = oracle() else { return };
+    assert!(
+        sys.components.len() >= 12,
+        "{} components",
+        sys.components.len()
+    );
+    for kind in [AlgorithmKind::GaussSeidel, AlgorithmKind::Jacobi] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("r.csv");
+        let mut o = RunOptions::new(&sys.source, &out);
+        o.stop = Some(20.0);
+        o.algorithm = Some(kind);
+        o.record = Some(vec![
+            ("wreck".into(), "heave".into()),
+            ("wreck".into(), "pitch".into()),
+            ("sahc_1".into(), "x_c".into()),
+        ]);
+        let stats = run_system(&sys, instantiate(&sys).unwrap(), &o, &mut |_, _| {}).unwrap();
+        assert_eq!(stats.base_steps, 4000);
+        let l = read(&out);
+        assert_eq!(l.len(), 4002);
+        for c in ["wreck.heave", "wreck.pitch", "sahc_1.x_c"] {
+            let v = col(&l, c);
+            assert!(
+                v.iter().all(|x| x.is_finite() && x.abs() < 10.0),
+                "{kind:?} {c} out of range"
+            );
+        }
+    }
+}
+
+fn restart(same_unpack: bool) {
+    let Some(sys) = oracle() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let (full, part, ck) = (
+        dir.path().join("full.csv"),
+        dir.path().join("part.csv"),
+        dir.path().join("ck.bin"),
+    );
+    let mut libs = BTreeMap::new();
+    let mut o = RunOptions::new(&sys.source, &full);
+    o.stop = Some(10.0);
+    o.checkpoint_at = Some(4.0);
+    o.checkpoint_file = Some(ck.clone());
+    run_system(
+        &sys,
+        instantiate_cached(&sys, &mut libs).unwrap(),
+        &o,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    if !same_unpack {
+        libs.clear();
+    }
+    let mut o2 = RunOptions::new(&sys.source, &part);
+    o2.stop = Some(10.0);
+    o2.restart = Some(ck);
+    run_system(
+        &sys,
+        instantiate_cached(&sys, &mut libs).unwrap(),
+        &o2,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let (f, p) = (read(&full), read(&part));
+    assert_eq!(f.len(), 2002);
+    assert_eq!(
+        &f[801..],
+        &p[1..],
+        "restarted rows differ from the uninterrupted run"
+    );
+}
+
+#[test]
+fn salvage_restart_from_checkpoint_is_bit_identical() {
+    restart(true);
+}
+
+/// Known FMU bug (barge_motion, not the master): its serialized state holds the absolute
+/// path of the RAO file in the *first* run's unpack directory, and the record is re-read from
+/// it after a restore, so a restart in a fresh process (fresh unpack directory) fails with
+/// "rao_file: ... cannot read". Run with --ignored once barge_motion re-resolves the path
+/// against the restoring instance's resource directory.
+#[test]
+#[ignore]
+fn salvage_restart_in_a_fresh_unpack_directory() {
+    restart(false);
+}
