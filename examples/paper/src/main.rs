@@ -1,1 +1,114 @@
-fn main() {}
+//! `paper`: run every experiment of the paper through the Rust master and write a results folder
+//! (plots, CSV, `summary.json`, `report.md`). See `examples/paper/README.md`.
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use paper::cases::{cases, Durations, Plan};
+use paper::runner;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "paper",
+    about = "Reproduce Zhang et al. 2023 (Figs. 9-15) through the Rust master"
+)]
+struct Cli {
+    /// Results folder.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Directory of the packaged FMUs (`cargo xtask package`).
+    #[arg(long)]
+    fmu_dir: Option<PathBuf>,
+    /// Directory of the salvage system files.
+    #[arg(long, default_value = "examples/salvage")]
+    salvage: PathBuf,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// All nine Fig. 4 sea states (× `--seeds`), in addition to the test sea.
+    #[arg(long)]
+    all_seas: bool,
+    /// Seeds per sea state with `--all-seas` (1, 2, ... N).
+    #[arg(long, default_value_t = 1)]
+    seeds: i64,
+    /// Analysed length of the headline cases (Figs. 13, 15, swap) [s].
+    #[arg(long, default_value_t = 2000.0)]
+    headline: f64,
+    /// Analysed length of the sweep cases (Fig. 12, horizon sweeps, estimators, seas) [s].
+    #[arg(long, default_value_t = 600.0)]
+    sweep: f64,
+    /// Warm-up before the statistics [s].
+    #[arg(long, default_value_t = 50.0)]
+    warmup: f64,
+    /// Base communication step [s] (default: the system files').
+    #[arg(long)]
+    step: Option<f64>,
+    /// Run only the cases whose name starts with one of these prefixes (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
+    /// Lead sweep step [s] (Fig. 12).
+    #[arg(long, default_value_t = 0.1)]
+    lead_step: f64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    let t0 = Instant::now();
+    let fmu_dir = match &cli.fmu_dir {
+        Some(d) => d.clone(),
+        None => std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("target"))
+            .join("fmu"),
+    };
+    std::fs::create_dir_all(&cli.out).with_context(|| format!("creating {}", cli.out.display()))?;
+    let durations = Durations {
+        headline_s: cli.headline,
+        sweep_s: cli.sweep,
+        warmup_s: cli.warmup,
+    };
+    let mut plan = Plan::default_with(durations);
+    if (cli.lead_step - 0.1).abs() > 1e-12 {
+        let n = (2.0 / cli.lead_step).round() as i64;
+        plan.leads_s = (-n..=n)
+            .map(|i| (i as f64 * cli.lead_step * 1e6).round() / 1e6)
+            .collect();
+    }
+    if cli.all_seas {
+        plan.seas_seeds = (1..=cli.seeds.max(1)).collect();
+    }
+    let mut list = cases(&plan);
+    if let Some(p) = &cli.only {
+        list.retain(|c| p.iter().any(|x| c.name.starts_with(x.as_str())));
+    }
+    let systems = runner::prepare_systems(&cli.salvage, &fmu_dir, &cli.out)?;
+    for (v, why) in &systems.missing {
+        eprintln!("paper: system {v:?} not available: {why}");
+    }
+    let opts = runner::write_sweep(&cli.out, &systems, &list, cli.step)?;
+    let threads = cli.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    eprintln!(
+        "paper: {} cases on {threads} thread(s), {:.0} simulated s in all; results in {}",
+        list.len(),
+        list.iter().map(|c| c.stop_s).sum::<f64>(),
+        cli.out.display()
+    );
+    let results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);
+    let wall = t0.elapsed().as_secs_f64();
+    paper::report::write_all(&cli.out, &plan, &results, &systems, wall, threads)?;
+    let failed = results.iter().filter(|r| r.error.is_some()).count();
+    eprintln!(
+        "paper: {} cases, {failed} failed, {wall:.1} s wall; see {}/report.md",
+        results.len(),
+        cli.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,17 @@
+//! Reproduction of Zhang et al. (2023), Sect. 3.2 and 4 (Figs. 9–15), through the Rust master
+//! (`orchestrator`) on the salvage `.ssp` systems of `examples/salvage/`.
+//!
+//! - [`cases`]: the experiments as cases (system variant, mode, overrides, durations).
+//! - [`runner`]: pack/load the systems, write the master sweep file, run the cases in parallel.
+//! - [`observer`]: the per-step metrics observer.
+//! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms).
+//! - [`report`]: CSV, `summary.json`, `report.md`; [`plot`]: SVG figures.
+//! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's).
+
+pub mod cases;
+pub mod metrics;
+pub mod observer;
+pub mod paper_values;
+pub mod plot;
+pub mod report;
+pub mod runner;

@@ -1,0 +1,37 @@
+//! The paper's published numbers (Zhang et al. 2023, Sect. 4 and 5). These are constants copied
+//! from the text, labelled as the paper's; every number of ours in the report comes from a run.
+
+/// SAHC without prediction, no noise: wreck heave STD change against no compensation [%]
+/// (Sect. 4.2, "decrements of about 67.59 % and 53.77 %").
+pub const SAHC_NO_PRED_HEAVE_PCT: f64 = -67.59;
+/// Same, wreck pitch [%].
+pub const SAHC_NO_PRED_PITCH_PCT: f64 = -53.77;
+/// 0.6 s prediction, no noise: further change of wreck heave STD relative to SAHC without
+/// prediction [%] (Sect. 4.2, "further reduced by about 66.89 % and 68 %").
+pub const PRED_06_VS_NO_PRED_HEAVE_PCT: f64 = -66.89;
+/// Same, pitch [%].
+pub const PRED_06_VS_NO_PRED_PITCH_PCT: f64 = -68.0;
+/// With noise and the Eq. 21 filter, best prediction time [s] (Sect. 4.3).
+pub const NOISY_BEST_PREDICTION_S: f64 = 3.0;
+/// With noise, 3 s prediction: wreck heave STD change against no compensation [%].
+pub const NOISY_PRED_3_HEAVE_PCT: f64 = -44.14;
+/// Same, pitch [%].
+pub const NOISY_PRED_3_PITCH_PCT: f64 = -43.19;
+/// Best oracle lead of Fig. 12 [s] (Sect. 4.1: "minimum ... at 0.6 s of lead compensation").
+pub const BEST_ORACLE_LEAD_S: f64 = 0.6;
+/// Filter delay the paper states for Eq. 21 [s] (Sect. 4.3, "approximately 2.5 to 3 s").
+pub const FILTER_DELAY_S: (f64, f64) = (2.5, 3.0);
+/// Best input length of the LSTM [s] (Sect. 3.2).
+pub const BEST_INPUT_LENGTH_S: f64 = 25.0;
+
+/// Physics-notes cross-checks (/work/shared/reference/physics-notes.md), quoted in the report.
+pub mod notes {
+    /// Eq. 21 phase delay at Tp = 12 s [s] (B6).
+    pub const FILTER_DELAY_TP12_S: f64 = 2.21;
+    /// Eq. 21 amplitude at Tp = 12 s (B6).
+    pub const FILTER_GAIN_TP12: f64 = 0.70;
+    /// Linear model: SAHC as a 0.6 s first-order lag, heave change [%].
+    pub const LINEAR_LAG_06_HEAVE_PCT: f64 = -71.0;
+    /// Linear model: filter + 0.6 s lag, no prediction, heave change [%].
+    pub const LINEAR_FILTER_NO_PRED_HEAVE_PCT: f64 = 11.0;
+}
