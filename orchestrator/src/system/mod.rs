@@ -77,7 +77,8 @@ pub struct LoadOptions {
     /// `resources/x.fmu`, while the packaged FMUs live in `target/fmu/`).
     pub fmu_dirs: Vec<PathBuf>,
     /// Fail with [`SystemError::MissingFmu`] when an FMU cannot be found (default). With
-    /// `false` the structure is read alone, and [`Component::fmu`] is the path `source` names.
+    /// `false` the structure is read alone, and [`Component::fmu`] is the path `source` names
+    /// (inside an `.ssp`: `<archive>/<member>`, which is not a file on disk).
     pub require_fmus: bool,
 }
 

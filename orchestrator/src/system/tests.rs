@@ -802,6 +802,7 @@ fn salvage_checks_against_packaged_fmus() {
             .unwrap();
             assert_eq!(p.system.connections, l.system.connections);
             check(&p.system, &mds).unwrap();
+            let _ = std::fs::remove_file(&out);
         }
     }
 }
