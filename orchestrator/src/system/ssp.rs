@@ -736,13 +736,37 @@ fn unpack(
     }
     let io =
         |e: std::io::Error| archive_err(file, format!("cannot unpack to {}: {e}", root.display()));
-    let stage = root.join(format!(
-        ".stage-{}-{:016x}",
-        std::process::id(),
-        fnv1a(file.as_bytes())
-    ));
+    // Unique per process and per call: threads of one process may unpack the same archive.
+    static SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let serial = SERIAL.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let stage = root.join(format!(".stage-{}-{serial}", std::process::id()));
     let _ = fs::remove_dir_all(&stage);
     fs::create_dir_all(&stage).map_err(io)?;
+    if let Err(e) = extract_all(file, zip, &stage) {
+        let _ = fs::remove_dir_all(&stage);
+        return Err(e);
+    }
+    match fs::rename(&stage, &dir) {
+        Ok(()) => Ok(dir),
+        Err(_) if dir.join(SSD_NAME).is_file() => {
+            // Another process or thread unpacked the same archive first.
+            let _ = fs::remove_dir_all(&stage);
+            Ok(dir)
+        }
+        Err(e) => {
+            let _ = fs::remove_dir_all(&stage);
+            Err(io(e))
+        }
+    }
+}
+
+fn extract_all(
+    file: &str,
+    zip: &mut zip::ZipArchive<Cursor<&[u8]>>,
+    stage: &Path,
+) -> Result<(), SystemError> {
+    let io =
+        |e: std::io::Error| archive_err(file, format!("cannot unpack to {}: {e}", stage.display()));
     for i in 0..zip.len() {
         let mut m = zip
             .by_index(i)
@@ -767,15 +791,7 @@ fn unpack(
             .map_err(|e| archive_err(file, format!("member {name}: {e}")))?;
         fs::write(&out, data).map_err(io)?;
     }
-    match fs::rename(&stage, &dir) {
-        Ok(()) => Ok(dir),
-        Err(_) if dir.join(SSD_NAME).is_file() => {
-            // Another process unpacked the same archive first.
-            let _ = fs::remove_dir_all(&stage);
-            Ok(dir)
-        }
-        Err(e) => Err(io(e)),
-    }
+    Ok(())
 }
 
 /// Read an `.ssp` archive.

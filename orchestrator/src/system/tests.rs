@@ -469,6 +469,59 @@ fn broken_zip() {
 }
 
 #[test]
+fn threads_unpack_the_same_archive() {
+    // A fresh archive (unique content), so that no earlier run has unpacked it.
+    let d = fmu_dir().join("threads");
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["good.ssd", "crane.ssv", "modes.ssv"] {
+        std::fs::copy(fixture(f), d.join(f)).unwrap();
+    }
+    let nonce = format!("{:?}", std::time::SystemTime::now());
+    let text = std::fs::read_to_string(d.join("good.ssd")).unwrap();
+    std::fs::write(
+        d.join("good.ssd"),
+        text.replace("name=\"good\"", &format!("name=\"good {nonce}\"")),
+    )
+    .unwrap();
+    let out = d.join("threads.ssp");
+    ssp::pack(d.join("good.ssd"), fmu_dir(), &out).unwrap();
+    let handles: Vec<_> = (0..4)
+        .map(|_| {
+            let out = out.clone();
+            std::thread::spawn(move || {
+                load_with(
+                    &out,
+                    &LoadOptions {
+                        fmu_dirs: vec![],
+                        require_fmus: true,
+                    },
+                )
+            })
+        })
+        .collect();
+    for h in handles {
+        let l = h.join().unwrap().unwrap();
+        assert!(l.system.components.iter().all(|c| c.fmu.is_file()));
+    }
+}
+
+#[test]
+fn truncated_archive() {
+    let d = fmu_dir();
+    let good = d.join("for_truncation.ssp");
+    ssp::pack(fixture("good.ssd"), &d, &good).unwrap();
+    let bytes = std::fs::read(&good).unwrap();
+    let cut = d.join("truncated.ssp");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let e = load_with(&cut, &opts()).unwrap_err();
+    assert!(matches!(e, SystemError::Archive { .. }), "{e}");
+    assert!(
+        e.to_string().contains("truncated.ssp: broken SSP archive"),
+        "{e}"
+    );
+}
+
+#[test]
 fn invalid_xml_names_the_line() {
     let e = load_with(fixture("invalid_xml.ssd"), &opts()).unwrap_err();
     assert!(matches!(e, SystemError::Xml { line: 7, .. }), "{e}");
