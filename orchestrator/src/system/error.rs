@@ -73,7 +73,7 @@ pub enum SystemError {
     /// The path's extension is none of `.ssp`, `.ssd`, `.xml`.
     #[error("{file}: unknown system file type: expected .ssp, .ssd or .xml (OspSystemStructure)")]
     UnknownFormat { file: String },
-    /// [`super::check`] found problems; all of them are listed.
+    /// [`super::check()`] found problems; all of them are listed.
     #[error("{file}: {} problem(s):\n{}", problems.len(), ProblemList(problems))]
     Invalid {
         file: String,
@@ -111,7 +111,7 @@ pub enum ProblemKind {
     BadStep,
 }
 
-/// One problem found by [`super::check`].
+/// One problem found by [`super::check()`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
     pub kind: ProblemKind,

@@ -50,7 +50,7 @@ pub struct SystemStructure {
     pub source: PathBuf,
     pub components: Vec<Component>,
     pub connections: Vec<Connection>,
-    /// Base communication step [s] (SSP DefaultExperiment annotation / OSP `BaseStepSize`).
+    /// Base communication step \[s\] (SSP DefaultExperiment annotation / OSP `BaseStepSize`).
     pub base_step: Option<f64>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
@@ -119,7 +119,7 @@ pub struct Connector {
 }
 
 /// What a reader knows beyond [`SystemStructure`]: where each item is in the source, and the
-/// connectors an SSD declares. [`check`] re-reads this from `SystemStructure::source`.
+/// connectors an SSD declares. [`check()`] re-reads this from `SystemStructure::source`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Detail {
     /// Display name of the main file.

@@ -1,7 +1,7 @@
 //! OSP system structure reader: `OspSystemStructure.xml` as libcosim reads it (schema
 //! `OspSystemStructure.xsd`, version 0.1, namespace [`NS_OSP`]).
 //!
-//! Read: `StartTime`, `EndTime`, `BaseStepSize` [s], `Algorithm` (`fixedStep`, libcosim's
+//! Read: `StartTime`, `EndTime`, `BaseStepSize` \[s\], `Algorithm` (`fixedStep`, libcosim's
 //! fixed-step algorithm, which sets all inputs from the previous outputs and then steps every
 //! simulator, is reported as `"jacobi"`; any other name is passed on as written), each
 //! `<Simulator name source stepSize>` with its `<InitialValues>`, and each

@@ -6,7 +6,7 @@
 //! - one `<ssd:System>` whose `<ssd:Elements>` are `<ssd:Component>`s of type
 //!   `application/x-fmu-sharedlibrary` (no nested systems, no signal dictionaries);
 //! - `<ssd:Connectors>` with `<ssc:Real unit>`/`Integer`/`Boolean`/`String`/`Enumeration` types
-//!   (compared with the model description by [`super::check`]);
+//!   (compared with the model description by [`super::check()`]);
 //! - `<ssd:ParameterBindings>` on components and on the system, with `source="x.ssv"` (relative
 //!   to the `.ssd`) or inline `<ssd:ParameterValues><ssv:ParameterSet>`, and `prefix` (only
 //!   parameters whose names start with it apply, with the prefix removed). On the system level a
@@ -26,7 +26,7 @@
 //!   </sahc:CoSimulation>
 //! </ssc:Annotation>
 //! ```
-//!   `baseStepSize` [s] and `algorithm` are optional; components not listed have decimation 1.
+//!   `baseStepSize` \[s\] and `algorithm` are optional; components not listed have decimation 1.
 //!
 //! An `.ssp` is a zip with `SystemStructure.ssd` at its root. With
 //! [`LoadOptions::require_fmus`] it is unpacked to `$TMPDIR/sahc-ssp/<content hash>/` (reused
@@ -979,7 +979,7 @@ pub fn pack(
 }
 
 /// The [`Detail`] of the file `source` names, read again without touching FMUs (used by
-/// [`super::check`] for line numbers and SSD connectors). `None` if it cannot be read.
+/// [`super::check()`] for line numbers and SSD connectors). `None` if it cannot be read.
 pub(crate) fn detail_of(source: &Path) -> Option<Detail> {
     let opts = LoadOptions {
         fmu_dirs: Vec::new(),
