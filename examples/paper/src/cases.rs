@@ -198,8 +198,12 @@ pub struct Plan {
     pub durations: Durations,
     /// Oracle leads of Fig. 12 [s].
     pub leads_s: Vec<f64>,
-    /// Prediction horizons of the noisy sweep [s].
+    /// Prediction horizons of the noisy LSTM sweep [s].
     pub horizons_s: Vec<f64>,
+    /// Prediction horizons of the AR / Wiener sweeps [s].
+    pub swap_horizons_s: Vec<f64>,
+    /// Prediction horizons with the Kalman estimator (little delay to undo) [s].
+    pub kalman_horizons_s: Vec<f64>,
     /// Sensor `estimator` values to compare (the first is the paper's Eq. 21 filter).
     pub estimators: Vec<i32>,
     /// All nine sea states × these seeds (empty = the test sea only).
@@ -213,6 +217,8 @@ impl Plan {
             durations,
             leads_s: (-20..=20).map(|i| i as f64 / 10.0).collect(),
             horizons_s: (1..=10).map(|i| i as f64 / 2.0).collect(),
+            swap_horizons_s: vec![1.0, 2.0, 3.0, 4.0, 5.0],
+            kalman_horizons_s: vec![0.3, 0.6, 0.9, 1.2, 1.5, 2.0],
             estimators: vec![0, 1],
             seas_seeds: Vec::new(),
         }
@@ -349,7 +355,12 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
     }
     // Fig. 15 prediction-time sweep, every predictor; and the estimators
     for var in [Variant::Noisy, Variant::NoisyAr, Variant::NoisyWiener] {
-        for &h in &plan.horizons_s {
+        let hs = if var == Variant::Noisy {
+            &plan.horizons_s
+        } else {
+            &plan.swap_horizons_s
+        };
+        for &h in hs {
             v.push(
                 CaseSpec::new(
                     format!("sweep_{}_{}", var.key(), fmt_x(h)),

@@ -352,13 +352,18 @@ pub fn run_all(
     );
     let done = AtomicUsize::new(0);
     let next = AtomicUsize::new(0);
+    // longest first, so that no long case starts last (results stay in case order)
+    let mut order: Vec<usize> = (0..cases.len()).collect();
+    order.sort_by(|&a, &b| cases[b].stop_s.total_cmp(&cases[a].stop_s).then(a.cmp(&b)));
     let results: Mutex<Vec<Option<CaseResult>>> =
         Mutex::new((0..cases.len()).map(|_| None).collect());
     let acc = Mutex::new(0.0f64);
     std::thread::scope(|s| {
         for _ in 0..threads.max(1).min(cases.len().max(1)) {
             s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
+                    break;
+                };
                 let Some(spec) = cases.get(i) else { break };
                 let r = match (systems.loaded.get(&spec.variant), opts.get(&spec.name)) {
                     (Some((_, sys)), Some(o)) => run_case(spec, sys, o, &mut |ds| {
@@ -410,4 +415,21 @@ pub fn run_all(
         .into_iter()
         .flatten()
         .collect()
+}
+
+/// Prepare the systems, write the sweep file and run `cases`: the whole pipeline of `main`
+/// without the report (used by the tests).
+pub fn run_specs(
+    cases: &[CaseSpec],
+    salvage_dir: &Path,
+    fmu_dir: &Path,
+    out_dir: &Path,
+    threads: usize,
+    quiet: bool,
+) -> Result<(Systems, Vec<CaseResult>)> {
+    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
+    let systems = prepare_systems(salvage_dir, fmu_dir, out_dir)?;
+    let opts = write_sweep(out_dir, &systems, cases, None)?;
+    let results = run_all(cases, &systems, &opts, threads, quiet);
+    Ok((systems, results))
 }
