@@ -6,7 +6,7 @@ use sahc_cylinder::physics::Params;
 use sahc_cylinder::SahcCylinder;
 
 fn main() {
-    let w = 0.5236;
+    let w = std::f64::consts::FRAC_PI_6;
     println!("kp      ki     amp_m  gain    phase_deg  lag_s   residual");
     for &(kp, ki) in &[
         (0.10, 0.0),

@@ -7,6 +7,7 @@ use crate::physics::Params;
 
 /// Least-squares fit y ≈ a·sin(ωt) + b·cos(ωt) + c; returns (amplitude, phase [rad]) with
 /// y ≈ A·sin(ωt + φ).
+#[allow(clippy::needless_range_loop)]
 pub fn fit_sine(t: &[f64], y: &[f64], w: f64) -> (f64, f64) {
     // Normal equations for [sin, cos, 1].
     let mut m = [[0.0f64; 3]; 3];
@@ -25,6 +26,7 @@ pub fn fit_sine(t: &[f64], y: &[f64], w: f64) -> (f64, f64) {
     ((a * a + b * b).sqrt(), b.atan2(a))
 }
 
+#[allow(clippy::needless_range_loop)]
 fn solve3(mut m: [[f64; 3]; 3], mut r: [f64; 3]) -> [f64; 3] {
     for k in 0..3 {
         let piv = (k..3).fold(k, |best, i| {
@@ -133,7 +135,7 @@ mod tests {
             PidParams::default(),
             1.31e6,
             0.5,
-            0.5236,
+            std::f64::consts::FRAC_PI_6,
             80.0,
         );
         assert!(r.lag_s > 0.55 && r.lag_s < 0.65, "{r:?}");

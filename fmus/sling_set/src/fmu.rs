@@ -51,9 +51,14 @@ impl SlingSet {
             overload_tension_n: values.real(vr::OVERLOAD_TENSION),
             ..Params::default()
         };
-        for i in 0..N {
-            p.barge_x_m[i] = values.real(vr::BARGE_X + i as u32);
-            p.wreck_x_m[i] = values.real(vr::WRECK_X + i as u32);
+        for (i, (bx, wx)) in p
+            .barge_x_m
+            .iter_mut()
+            .zip(p.wreck_x_m.iter_mut())
+            .enumerate()
+        {
+            *bx = values.real(vr::BARGE_X + i as u32);
+            *wx = values.real(vr::WRECK_X + i as u32);
         }
         p.validate().map_err(ModelError::Error)?;
         Ok(p)
@@ -174,7 +179,7 @@ impl Model for SlingSet {
             .display_unit("kN")
             .start(d.overload_tension_n)
             .describe("Top tension flagged as overload: (500 t claw rating + 240 t claw + 53.98 t sling)*g");
-        for i in 0..N {
+        for (i, x) in d.barge_x_m.iter().enumerate() {
             b.real(
                 vr::BARGE_X + i as u32,
                 &name("barge_x", i, ""),
@@ -182,10 +187,10 @@ impl Model for SlingSet {
                 Fixed,
             )
             .unit("m")
-            .start(d.barge_x_m[i])
+            .start(*x)
             .describe("Lifter x on the barge");
         }
-        for i in 0..N {
+        for (i, x) in d.wreck_x_m.iter().enumerate() {
             b.real(
                 vr::WRECK_X + i as u32,
                 &name("wreck_x", i, ""),
@@ -193,12 +198,12 @@ impl Model for SlingSet {
                 Fixed,
             )
             .unit("m")
-            .start(d.wreck_x_m[i])
+            .start(*x)
             .describe("Lifted point x on the wreck");
         }
         let base: [&str; 4] = ["barge_heave", "barge_pitch", "wreck_heave", "wreck_pitch"];
-        for i in 0..N {
-            let deps = [base[0], base[1], base[2], base[3], xc_names[i].as_str()];
+        for (i, xn) in xc_names.iter().enumerate() {
+            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
             b.real(
                 vr::TENSION + i as u32,
                 &name("sling", i, ".tension"),
@@ -210,8 +215,8 @@ impl Model for SlingSet {
             .depends_on(&deps)
             .describe("Top tension, static + k_s*dl, wreck end clamped at 0 when slack");
         }
-        for i in 0..N {
-            let deps = [base[0], base[1], base[2], base[3], xc_names[i].as_str()];
+        for (i, xn) in xc_names.iter().enumerate() {
+            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
             b.real(
                 vr::ELONGATION + i as u32,
                 &name("sling", i, ".elongation"),
@@ -238,8 +243,8 @@ impl Model for SlingSet {
             .display_unit("kN")
             .depends_on(&all)
             .describe("Largest top tension");
-        for i in 0..N {
-            let deps = [base[0], base[1], base[2], base[3], xc_names[i].as_str()];
+        for (i, xn) in xc_names.iter().enumerate() {
+            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
             b.boolean(
                 vr::SLACK + i as u32,
                 &name("sling", i, ".slack"),
@@ -249,8 +254,8 @@ impl Model for SlingSet {
             .depends_on(&deps)
             .describe("Wreck end slack (tension clamped)");
         }
-        for i in 0..N {
-            let deps = [base[0], base[1], base[2], base[3], xc_names[i].as_str()];
+        for (i, xn) in xc_names.iter().enumerate() {
+            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
             b.boolean(
                 vr::OVERLOAD + i as u32,
                 &name("sling", i, ".overload"),

@@ -86,19 +86,17 @@ impl Params {
                 self.overload_tension_n
             ));
         }
-        for i in 0..N {
-            if !self.barge_x_m[i].is_finite() {
+        for (i, (bx, wx)) in self.barge_x_m.iter().zip(self.wreck_x_m.iter()).enumerate() {
+            if !bx.is_finite() {
                 return Err(format!(
-                    "barge_x[{}]: expected a finite value in m, found {}",
-                    i + 1,
-                    self.barge_x_m[i]
+                    "barge_x[{}]: expected a finite value in m, found {bx}",
+                    i + 1
                 ));
             }
-            if !self.wreck_x_m[i].is_finite() {
+            if !wx.is_finite() {
                 return Err(format!(
-                    "wreck_x[{}]: expected a finite value in m, found {}",
-                    i + 1,
-                    self.wreck_x_m[i]
+                    "wreck_x[{}]: expected a finite value in m, found {wx}",
+                    i + 1
                 ));
             }
         }
@@ -145,9 +143,10 @@ pub fn point_dz(pose: &Pose, x_m: f64) -> f64 {
     pose.heave_m + x_m * pose.pitch_rad.sin()
 }
 
-/// Elongation of sling `i` (Eq. 4); `i` < N.
-pub fn elongation(p: &Params, i: usize, barge: &Pose, wreck: &Pose, x_c_m: f64) -> f64 {
-    point_dz(barge, p.barge_x_m[i]) - point_dz(wreck, p.wreck_x_m[i]) + x_c_m
+/// Elongation of one sling (Eq. 4) with its lifter at `barge_x_m` and lifted point at
+/// `wreck_x_m` [m].
+pub fn elongation(barge: &Pose, wreck: &Pose, barge_x_m: f64, wreck_x_m: f64, x_c_m: f64) -> f64 {
+    point_dz(barge, barge_x_m) - point_dz(wreck, wreck_x_m) + x_c_m
 }
 
 /// All tensions, flags and the wreck loads (Eqs. 4–6, 10), see the module header.
@@ -158,13 +157,17 @@ pub fn tensions(p: &Params, barge: &Pose, wreck: &Pose, x_c_m: &[f64; N]) -> Loa
     };
     let arm_scale = wreck.pitch_rad.cos();
     let hang = p.static_tension_top_n - p.static_tension_wreck_n;
-    for i in 0..N {
-        let dl = elongation(p, i, barge, wreck, x_c_m[i]);
+    let slings = out
+        .slings
+        .iter_mut()
+        .zip(p.barge_x_m.iter().zip(p.wreck_x_m.iter()).zip(x_c_m.iter()));
+    for (sl, ((&bx, &wx), &xc)) in slings {
+        let dl = elongation(barge, wreck, bx, wx, xc);
         let raw = p.static_tension_wreck_n + p.stiffness_n_m * dl;
         let slack = raw <= 0.0;
         let tw = raw.max(0.0);
         let tt = tw + hang;
-        out.slings[i] = Sling {
+        *sl = Sling {
             elongation_m: dl,
             tension_top_n: tt,
             tension_wreck_n: tw,
@@ -172,8 +175,7 @@ pub fn tensions(p: &Params, barge: &Pose, wreck: &Pose, x_c_m: &[f64; N]) -> Loa
             overload: tt > p.overload_tension_n,
         };
         out.force_n += tw - p.static_tension_wreck_n;
-        out.moment_n_m +=
-            p.wreck_x_m[i] * arm_scale * tw - p.wreck_x_m[i] * p.static_tension_wreck_n;
+        out.moment_n_m += wx * arm_scale * tw - wx * p.static_tension_wreck_n;
         out.max_tension_n = out.max_tension_n.max(tt);
     }
     out
@@ -310,7 +312,8 @@ mod tests {
             };
             (0..N)
                 .map(|i| {
-                    let dl = elongation(&p, i, &barge, &w, 0.05 * i as f64);
+                    let dl =
+                        elongation(&barge, &w, p.barge_x_m[i], p.wreck_x_m[i], 0.05 * i as f64);
                     0.5 * p.stiffness_n_m * dl * dl + p.static_tension_wreck_n * dl
                 })
                 .sum()

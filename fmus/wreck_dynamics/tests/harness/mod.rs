@@ -49,7 +49,7 @@ impl Default for Case {
             t_end_s: 200.0,
             heave_amp_m: 0.5,
             pitch_amp_rad: 0.01,
-            w_rad_s: 0.5236,
+            w_rad_s: std::f64::consts::FRAC_PI_6,
             wreck_cd: 1.2,
             record_every_s: 0.01,
             wreck_heave_start_m: 0.0,
