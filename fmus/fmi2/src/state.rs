@@ -286,6 +286,58 @@ mod tests {
         assert_eq!(names.len(), Func::ALL.len());
     }
 
+    /// Spot checks against the FMI 2.0 CS state chart, independent of the table's own masks
+    /// (the generated state-table test can only check that the guard obeys the table).
+    #[test]
+    fn table_agrees_with_the_fmi2_cs_state_chart() {
+        use State::*;
+        let only = |f: Func, states: &[State]| {
+            for s in State::ALL {
+                assert_eq!(
+                    f.allowed_in(s),
+                    states.contains(&s),
+                    "{} in {}",
+                    f.name(),
+                    s.name()
+                );
+            }
+        };
+        only(Func::Instantiate, &[StartAndEnd]);
+        only(Func::SetupExperiment, &[Instantiated]);
+        only(Func::EnterInitializationMode, &[Instantiated]);
+        only(Func::ExitInitializationMode, &[InitializationMode]);
+        only(Func::DoStep, &[StepComplete]);
+        only(Func::CancelStep, &[StepInProgress]);
+        only(Func::Terminate, &[StepComplete, StepFailed]);
+        only(
+            Func::SetReal,
+            &[Instantiated, InitializationMode, StepComplete],
+        );
+        only(
+            Func::GetReal,
+            &[
+                InitializationMode,
+                StepComplete,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ],
+        );
+        only(
+            Func::Reset,
+            &[
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ],
+        );
+    }
+
     #[test]
     fn only_free_instance_is_allowed_on_a_poisoned_instance() {
         let in_fatal: Vec<Func> = Func::ALL
