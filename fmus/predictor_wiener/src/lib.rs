@@ -1,0 +1,489 @@
+//! `predictor_wiener`: the optimal finite-window linear predictor of barge heave and pitch for a
+//! linear Gaussian sea with a known spectrum (the accuracy ceiling of any linear predictor that
+//! sees the same window).
+//!
+//! Response spectra and cross-spectra from the JONSWAP wave spectrum S(ω) (`barge_motion::sea`)
+//! and the barge RAOs H_a(ω) (`barge_motion::rao`, heave and pitch in the paper's convention):
+//!
+//!   C_ab(τ) = E[a(t+τ) b(t)] = ∫₀^ω_max S(ω) Re(H_a(ω) H_b*(ω) e^{−iωτ}) dω,
+//!
+//! (the synthesis convention of `barge_motion::synth`, z = Re Σ H A e^{−iωt}), trapezoid rule on
+//! 0.0005 rad/s up to the end of the RAO table (1.571 rad/s; above it the RAOs are 0).
+//!
+//! Heave and pitch are predicted **jointly**: the regressor is the window of both channels,
+//! u = [h(t), p(t), h(t−Δ), p(t−Δ), …] over N = round(window/Δ) samples (Δ = sample_period).
+//! Each output y(t + horizon) is ŷ = wᵀu with the normal equations (block-Toeplitz)
+//!
+//!   (C_uu + λ diag(C_uu)) w = c_uy,   C_uu[(a,i),(b,j)] = C_ab((j−i)Δ),  c_uy[(a,i)] = C_ya(horizon + iΔ),
+//!
+//! solved by Cholesky. λ = 1e-6 (diagonal loading: white measurement noise at 0.1 % of the signal
+//! std) keeps the system positive definite: the response spectrum is band-limited, so the exact
+//! covariance matrix is numerically singular for windows of more than a few seconds.
+//! The channels are scaled to unit variance before the solve (conditioning only).
+//!
+//! The theoretical error variance C_yy(0) − wᵀc_uy is available ([`WienerWeights::error_std`]).
+#![deny(unsafe_code)]
+
+use barge_motion::rao::RaoTable;
+use barge_motion::sea::{Jonswap, SeaState};
+use fmi2_export::{InstantiateContext, ModelError};
+use nalgebra::{DMatrix, DVector};
+use predictor_common::{Config, ParamSpec, Predictor, PredictorFmu};
+use serde::{Deserialize, Serialize};
+
+/// Frequency step of the covariance quadrature [rad/s].
+pub const D_OMEGA: f64 = 0.0005;
+/// Diagonal loading of the normal equations (relative).
+pub const LOADING: f64 = 1e-6;
+
+/// Spectral products S·H_a·H_b* on the quadrature grid, for heave (0) and pitch (1).
+#[derive(Debug, Clone)]
+pub struct ResponseSpectrum {
+    omega: Vec<f64>,
+    /// Trapezoid weight × S(ω) × H_a H_b* for (a, b) in [(0,0), (0,1), (1,1)], as (re, im).
+    prod: [Vec<(f64, f64)>; 3],
+}
+
+impl ResponseSpectrum {
+    /// The response spectra of `sea` through `rao`.
+    pub fn new(sea: &SeaState, rao: &RaoTable) -> Self {
+        let spec = Jonswap::new(sea);
+        let (_, w_hi) = rao.omega_range();
+        let n = (w_hi / D_OMEGA).ceil() as usize;
+        let mut omega = Vec::with_capacity(n);
+        let mut prod: [Vec<(f64, f64)>; 3] = [vec![], vec![], vec![]];
+        for k in 1..=n {
+            let w = (k as f64 * D_OMEGA).min(w_hi);
+            let tw = if k == n { 0.5 * D_OMEGA } else { D_OMEGA };
+            let s = spec.density(w) * tw;
+            let h = [rao.heave(w), rao.pitch_paper(w)];
+            omega.push(w);
+            for (q, (a, b)) in [(0, 0), (0, 1), (1, 1)].into_iter().enumerate() {
+                let c = h[a] * h[b].conj() * s;
+                prod[q].push((c.re, c.im));
+            }
+        }
+        ResponseSpectrum { omega, prod }
+    }
+
+    /// C_ab(τ) = E[a(t+τ) b(t)] for channels a, b ∈ {0 heave, 1 pitch}.
+    pub fn cov(&self, a: usize, b: usize, tau: f64) -> f64 {
+        // C_ba(τ) = E[b(t+τ) a(t)] = C_ab(−τ).
+        let (q, tau) = match (a, b) {
+            (0, 0) => (0, tau),
+            (1, 1) => (2, tau),
+            (0, 1) => (1, tau),
+            _ => (1, -tau),
+        };
+        // Re((x + iy) e^{−iωτ}) = x cos ωτ + y sin ωτ.
+        self.omega
+            .iter()
+            .zip(&self.prod[q])
+            .map(|(w, (x, y))| x * (w * tau).cos() + y * (w * tau).sin())
+            .sum()
+    }
+
+    /// `[C_ab(tau0 + k·dt) for k in 0..count]`, by rotating e^{−iω(τ0 + kΔ)} per frequency
+    /// (same sum as [`Self::cov`], O(count) multiplications per frequency instead of sin/cos).
+    pub fn cov_grid(&self, a: usize, b: usize, tau0: f64, dt: f64, count: usize) -> Vec<f64> {
+        let mut out = vec![0.0; count];
+        let (q, sign) = match (a, b) {
+            (0, 0) => (0, 1.0),
+            (1, 1) => (2, 1.0),
+            (0, 1) => (1, 1.0),
+            _ => (1, -1.0),
+        };
+        for (w, (x, y)) in self.omega.iter().zip(&self.prod[q]) {
+            // Phase φ_k = sign·ω(τ0 + kΔ); Re((x+iy)e^{−iφ}) = x cos φ + y sin φ.
+            let (mut s, mut c) = (sign * w * tau0).sin_cos();
+            let (ds, dc) = (sign * w * dt).sin_cos();
+            for o in out.iter_mut() {
+                *o += x * c + y * s;
+                let c2 = c * dc - s * ds;
+                s = s * dc + c * ds;
+                c = c2;
+            }
+        }
+        out
+    }
+}
+
+/// Predictor weights for one horizon, on the unscaled channels.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct WienerWeights {
+    /// Samples per channel in the window.
+    pub n: usize,
+    /// `w[y][2*i + a]`: weight of channel a at lag i (i = 0 newest) for output y.
+    pub w: [Vec<f64>; 2],
+    /// Theoretical prediction error std of each output [m], [rad].
+    pub error_std: [f64; 2],
+    /// Signal std of each channel [m], [rad].
+    pub signal_std: [f64; 2],
+}
+
+/// Solve the normal equations for a window of `n` samples at `dt_s`, predicting `horizon_s`
+/// ahead. `joint = false` uses each channel's own history only.
+pub fn wiener_weights(
+    rs: &ResponseSpectrum,
+    n: usize,
+    dt_s: f64,
+    horizon_s: f64,
+    joint: bool,
+) -> Option<WienerWeights> {
+    let n = n.max(1);
+    let sd = [rs.cov(0, 0, 0.0).sqrt(), rs.cov(1, 1, 0.0).sqrt()];
+    // Covariances of the scaled channels at lags k·dt, k = −(n−1)..(n−1).
+    let mut lag = [
+        [vec![0.0; 2 * n - 1], vec![0.0; 2 * n - 1]],
+        [vec![0.0; 2 * n - 1], vec![0.0; 2 * n - 1]],
+    ];
+    for a in 0..2 {
+        for b in 0..2 {
+            let c = rs.cov_grid(a, b, -((n - 1) as f64) * dt_s, dt_s, 2 * n - 1);
+            for (k, v) in c.into_iter().enumerate() {
+                lag[a][b][k] = v / (sd[a] * sd[b]);
+            }
+        }
+    }
+    let mut out_w = [vec![0.0; 2 * n], vec![0.0; 2 * n]];
+    let mut err = [0.0; 2];
+    let mut joint_factor = None;
+    for y in 0..2 {
+        let used: Vec<usize> = if joint { vec![0, 1] } else { vec![y] };
+        let m = used.len() * n;
+        let idx = |ai: usize, i: usize| i * used.len() + ai;
+        let mut r = DVector::<f64>::zeros(m);
+        for (ai, &a) in used.iter().enumerate() {
+            // E[y(t+h) a(t − iΔ)] = C_ya(h + iΔ).
+            let c = rs.cov_grid(y, a, horizon_s, dt_s, n);
+            for (i, v) in c.into_iter().enumerate() {
+                r[idx(ai, i)] = v / (sd[y] * sd[a]);
+            }
+        }
+        if !joint || joint_factor.is_none() {
+            let mut g = DMatrix::<f64>::zeros(m, m);
+            for (ai, &a) in used.iter().enumerate() {
+                for i in 0..n {
+                    for (bi, &b) in used.iter().enumerate() {
+                        for j in 0..n {
+                            // E[a(t − iΔ) b(t − jΔ)] = C_ab((j − i)Δ).
+                            let k = (j as isize - i as isize + (n as isize - 1)) as usize;
+                            g[(idx(ai, i), idx(bi, j))] = lag[a][b][k];
+                        }
+                    }
+                }
+            }
+            for d in 0..m {
+                g[(d, d)] *= 1.0 + LOADING;
+            }
+            joint_factor = Some(g.cholesky()?);
+        }
+        let wv = joint_factor.as_ref()?.solve(&r);
+        // E[(y − wᵀu)²] on the unloaded covariances: 1 − wᵀr − λ·Σw² (the scaled diagonal is 1).
+        err[y] = sd[y]
+            * (1.0 - wv.dot(&r) - LOADING * wv.norm_squared())
+                .max(0.0)
+                .sqrt();
+        for (ai, &a) in used.iter().enumerate() {
+            for i in 0..n {
+                out_w[y][2 * i + a] = wv[idx(ai, i)] * sd[y] / sd[a];
+            }
+        }
+    }
+    Some(WienerWeights {
+        n,
+        w: out_w,
+        error_std: err,
+        signal_std: sd,
+    })
+}
+
+impl WienerWeights {
+    /// Apply to a window (oldest first; only the newest `n` samples are used).
+    pub fn apply(&self, window: &[[f64; 2]]) -> [f64; 2] {
+        let mut out = [0.0; 2];
+        for (i, s) in window.iter().rev().take(self.n).enumerate() {
+            for y in 0..2 {
+                out[y] += self.w[y][2 * i] * s[0] + self.w[y][2 * i + 1] * s[1];
+            }
+        }
+        out
+    }
+}
+
+/// The FMU's predictor: weights computed at `exit_initialization` from the parameters.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+pub struct Wiener {
+    pub weights: Option<WienerWeights>,
+    n: usize,
+}
+
+/// Default window [s].
+pub const DEFAULT_WINDOW_S: f64 = 30.0;
+
+impl Predictor for Wiener {
+    const MODEL_IDENTIFIER: &'static str = "predictor_wiener";
+    const DESCRIPTION: &'static str =
+        "Barge heave/pitch predictor: optimal finite-window linear (Wiener) predictor from JONSWAP x |RAO|^2, heave and pitch jointly";
+
+    fn extra_parameters() -> Vec<ParamSpec> {
+        vec![
+            ParamSpec {
+                name: "hs",
+                unit: "m",
+                start: 3.0,
+                min: 0.01,
+                max: 20.0,
+                description: "Significant wave height of the assumed JONSWAP sea",
+            },
+            ParamSpec {
+                name: "tp",
+                unit: "s",
+                start: 12.0,
+                min: 3.0,
+                max: 30.0,
+                description: "Peak period of the assumed JONSWAP sea",
+            },
+            ParamSpec {
+                name: "gamma",
+                unit: "",
+                start: 3.3,
+                min: 1.0,
+                max: 10.0,
+                description: "Peak enhancement factor of the assumed JONSWAP sea",
+            },
+            ParamSpec {
+                name: "window",
+                unit: "s",
+                start: DEFAULT_WINDOW_S,
+                min: 0.1,
+                max: 120.0,
+                description: "Length of the history window the predictor uses",
+            },
+        ]
+    }
+
+    fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
+        Ok(Wiener::default())
+    }
+
+    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        let [hs_m, tp_s, gamma, window_s] =
+            [cfg.extra[0], cfg.extra[1], cfg.extra[2], cfg.extra[3]];
+        let n = ((window_s / cfg.sample_period_s).round() as usize).max(1);
+        if n > 2000 {
+            return Err(ModelError::Error(format!(
+                "window: at most 2000 samples (window/sample_period), found {window_s} s / {} s = {n}",
+                cfg.sample_period_s
+            )));
+        }
+        let rs = ResponseSpectrum::new(
+            &SeaState { hs_m, tp_s, gamma },
+            &RaoTable::embedded_default(),
+        );
+        let w = wiener_weights(&rs, n, cfg.sample_period_s, cfg.horizon_s, true).ok_or_else(|| {
+            ModelError::Error(format!("predictor_wiener: normal equations not positive definite (hs {hs_m}, tp {tp_s}, gamma {gamma}, window {window_s})"))
+        })?;
+        self.n = n;
+        self.weights = Some(w);
+        Ok(())
+    }
+
+    fn history_len(&self) -> usize {
+        self.n.max(1)
+    }
+
+    fn predict(&mut self, window: &[[f64; 2]], _horizon_s: f64) -> Result<[f64; 2], ModelError> {
+        let w = self
+            .weights
+            .as_ref()
+            .ok_or_else(|| ModelError::Error("predictor_wiener: not configured".into()))?;
+        Ok(w.apply(window))
+    }
+}
+
+/// The FMU model type.
+pub type WienerFmu = PredictorFmu<Wiener>;
+
+#[cfg(test)]
+fmi2_export::conformance_tests!(WienerFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use barge_motion::synth::generate;
+    use predictor_common::vr;
+
+    #[test]
+    fn satisfies_the_predictor_contract() {
+        // A short window keeps the test fast; the contract does not depend on it.
+        predictor_common::testing::check_contract::<Wiener>(None, &[(vr::FIRST_EXTRA + 3, 2.0)]);
+    }
+
+    #[test]
+    fn variance_matches_the_synthesised_series() {
+        let sea = SeaState {
+            hs_m: 3.0,
+            tp_s: 12.0,
+            gamma: 3.3,
+        };
+        let rao = RaoTable::embedded_default();
+        let rs = ResponseSpectrum::new(&sea, &rao);
+        let s = generate(&sea, &rao, 5, 2000.0, 0.1);
+        let var = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64;
+        let cross = s
+            .heave_m
+            .iter()
+            .zip(&s.pitch_rad)
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+            / s.heave_m.len() as f64;
+        assert!((rs.cov(0, 0, 0.0) / var(&s.heave_m) - 1.0).abs() < 0.01);
+        assert!((rs.cov(1, 1, 0.0) / var(&s.pitch_rad) - 1.0).abs() < 0.01);
+        assert!(
+            (rs.cov(0, 1, 0.0) - cross).abs() < 0.01 * (var(&s.heave_m) * var(&s.pitch_rad)).sqrt()
+        );
+        // Lagged cross-covariance, both signs of τ (C_hp(τ) = E[h(t+τ) p(t)]).
+        for k in [-30isize, 17, 40] {
+            let n = s.heave_m.len();
+            let emp: f64 = (0..n)
+                .map(|t| {
+                    s.heave_m[((t as isize + k).rem_euclid(n as isize)) as usize] * s.pitch_rad[t]
+                })
+                .sum::<f64>()
+                / n as f64;
+            let th = rs.cov(0, 1, k as f64 * 0.1);
+            assert!(
+                (th - emp).abs() < 0.01 * (var(&s.heave_m) * var(&s.pitch_rad)).sqrt(),
+                "lag {k}: {th} vs {emp}"
+            );
+        }
+    }
+
+    /// Brute force: least-squares weights fitted on a long synthesised series of the same sea
+    /// predict as well as the Wiener weights, and the Wiener error std matches the empirical.
+    #[test]
+    fn agrees_with_least_squares_on_a_long_series() {
+        let sea = SeaState {
+            hs_m: 3.0,
+            tp_s: 12.0,
+            gamma: 3.3,
+        };
+        let rao = RaoTable::embedded_default();
+        let rs = ResponseSpectrum::new(&sea, &rao);
+        let (n, dt, h) = (20usize, 0.1, 3.0);
+        let ww = wiener_weights(&rs, n, dt, h, true).unwrap();
+        let s = generate(&sea, &rao, 77, 8000.0, dt);
+        let k = (h / dt).round() as usize;
+        let len = s.heave_m.len();
+        // Least squares on the first 3/4, compare on the last 1/4.
+        let split = 3 * len / 4;
+        let row = |t: usize| -> Vec<f64> {
+            (0..n)
+                .flat_map(|i| [s.heave_m[t - i], s.pitch_rad[t - i]])
+                .collect()
+        };
+        let sd = ww.signal_std;
+        let m = 2 * n;
+        for y in 0..2 {
+            let target = |t: usize| {
+                if y == 0 {
+                    s.heave_m[t + k]
+                } else {
+                    s.pitch_rad[t + k]
+                }
+            };
+            let mut g = DMatrix::<f64>::zeros(m, m);
+            let mut r = DVector::<f64>::zeros(m);
+            for t in n..split - k {
+                let u: Vec<f64> = row(t)
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| v / sd[j % 2])
+                    .collect();
+                let yt = target(t) / sd[y];
+                for i in 0..m {
+                    r[i] += u[i] * yt;
+                    for j in 0..m {
+                        g[(i, j)] += u[i] * u[j];
+                    }
+                }
+            }
+            for d in 0..m {
+                g[(d, d)] *= 1.0 + LOADING;
+            }
+            let w_ls = g.cholesky().unwrap().solve(&r);
+            let (mut e_ls, mut e_w, mut cnt) = (0.0, 0.0, 0.0);
+            for t in split..len - k {
+                let u = row(t);
+                let p_ls: f64 = u
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| w_ls[j] * v / sd[j % 2])
+                    .sum::<f64>()
+                    * sd[y];
+                let p_w: f64 = u.iter().enumerate().map(|(j, v)| ww.w[y][j] * v).sum();
+                e_ls += (p_ls - target(t)).powi(2);
+                e_w += (p_w - target(t)).powi(2);
+                cnt += 1.0;
+            }
+            let (e_ls, e_w) = ((e_ls / cnt).sqrt(), (e_w / cnt).sqrt());
+            assert!(
+                (e_w / e_ls - 1.0).abs() < 0.05,
+                "channel {y}: Wiener {e_w} vs LS {e_ls}"
+            );
+            assert!(
+                (e_w / ww.error_std[y] - 1.0).abs() < 0.1,
+                "channel {y}: empirical {e_w} vs theory {}",
+                ww.error_std[y]
+            );
+        }
+    }
+
+    #[test]
+    fn grid_covariance_equals_direct_sum() {
+        let rs = ResponseSpectrum::new(
+            &SeaState {
+                hs_m: 3.0,
+                tp_s: 12.0,
+                gamma: 3.3,
+            },
+            &RaoTable::embedded_default(),
+        );
+        for (a, b) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let g = rs.cov_grid(a, b, -3.05, 0.1, 200);
+            for k in [0, 31, 199] {
+                let d = rs.cov(a, b, -3.05 + k as f64 * 0.1);
+                assert!(
+                    (g[k] - d).abs() < 1e-9 * rs.cov(a, a, 0.0).max(rs.cov(b, b, 0.0)),
+                    "{a}{b} {k}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn joint_is_no_worse_than_separate() {
+        let rs = ResponseSpectrum::new(
+            &SeaState {
+                hs_m: 3.0,
+                tp_s: 12.0,
+                gamma: 3.3,
+            },
+            &RaoTable::embedded_default(),
+        );
+        let j = wiener_weights(&rs, 50, 0.1, 3.0, true).unwrap();
+        let s = wiener_weights(&rs, 50, 0.1, 3.0, false).unwrap();
+        for y in 0..2 {
+            assert!(
+                j.error_std[y] <= s.error_std[y] * (1.0 + 1e-9),
+                "{y}: {} vs {}",
+                j.error_std[y],
+                s.error_std[y]
+            );
+        }
+    }
+}
+
+#[cfg(feature = "export")]
+fmi2_export::export_fmu!(WienerFmu);
