@@ -11,6 +11,7 @@
 pub mod algorithm;
 pub mod execution;
 pub mod fmu;
+pub mod monolithic;
 pub mod observer;
 pub mod run;
 pub mod slave;
