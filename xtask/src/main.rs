@@ -8,7 +8,8 @@
 //!
 //! An FMU crate is any workspace package under `fmus/` with a cargo feature `export`. xtask
 //! depends on no FMU crate (no dependency cycle, no list to maintain): it builds the cdylib with
-//! `cargo build -p <crate> --features <crate>/export --lib`, loads the built `.so` and calls the
+//! `cargo build --profile fmu-release -p <crate> --features <crate>/export --lib` (profile
+//! `fmu-release` = release settings in its own folder, see the root Cargo.toml), loads the built `.so` and calls the
 //! non-FMI symbol `sahc_model_description_xml` that `fmi2_export::export_fmu!` emits, which
 //! returns the complete `modelDescription.xml` (GUID filled) from the crate's own table.
 
@@ -31,7 +32,7 @@ struct Cli {
 enum Cmd {
     /// Build every FMU crate (or the named ones) and write <target-dir>/fmu/<id>.fmu.
     Package {
-        /// Use the dev profile instead of release.
+        /// Build in profile fmu-debug (= dev settings) instead of fmu-release (= release settings).
         #[arg(long)]
         debug: bool,
         /// Crates to package (default: every crate under fmus/ with an `export` feature).
@@ -89,8 +90,17 @@ fn run() -> Result<()> {
                 .with_context(|| format!("creating {}", out_dir.display()))?;
             let mut written: Vec<PathBuf> = Vec::new();
             let mut failed: Vec<String> = Vec::new();
-            for c in &selected {
-                match package_one(&ws, c, debug, &out_dir) {
+            // One batched build; if it fails, build crate by crate so the others still get packaged.
+            let built = match ws.build_many(&selected, debug) {
+                Ok(b) => b.into_iter().map(|(_, so)| Ok(so)).collect::<Vec<_>>(),
+                Err(e) if selected.len() > 1 => {
+                    eprintln!("xtask: {e:#}; building one crate at a time");
+                    selected.iter().map(|c| ws.build(c, debug)).collect()
+                }
+                Err(e) => vec![Err(e)],
+            };
+            for (c, so) in selected.iter().zip(built) {
+                match so.and_then(|so| package_one(c, &so, &out_dir)) {
                     Ok(p) => written.push(p),
                     Err(e) => {
                         eprintln!("xtask: {}: {e:#}", c.name);
@@ -118,19 +128,17 @@ fn run() -> Result<()> {
 }
 
 fn package_one(
-    ws: &workspace::Workspace,
     c: &workspace::FmuCrate,
-    debug: bool,
+    so: &std::path::Path,
     out_dir: &std::path::Path,
 ) -> Result<PathBuf> {
-    let so = ws.build(c, debug)?;
-    let d = describe::describe(&so, c)?;
+    let d = describe::describe(so, c)?;
     for p in modeldesc::validate(&d.md) {
         eprintln!("xtask: warning: {}: {p}", c.name);
     }
     let id = d.md.model_identifier().to_string();
     let fmu = out_dir.join(format!("{id}.fmu"));
-    archive::write_fmu(&fmu, &d, &so, c)?;
+    archive::write_fmu(&fmu, &d, so, c)?;
     Ok(fmu)
 }
 

@@ -12,6 +12,8 @@ pub struct FmuCrate {
     pub name: String,
     /// Directory holding its Cargo.toml.
     pub dir: PathBuf,
+    /// Names of its normal (non-dev) dependencies.
+    pub deps: Vec<String>,
 }
 
 /// The workspace as `cargo metadata` describes it.
@@ -74,9 +76,17 @@ impl Workspace {
                 .unwrap_or_default();
             let has_export = p["features"].get("export").is_some();
             if dir.starts_with(&fmus) && has_export {
+                let deps = p["dependencies"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter(|d| d["kind"].is_null() || d["kind"] == "build")
+                    .filter_map(|d| d["name"].as_str().map(str::to_string))
+                    .collect();
                 fmu_crates.push(FmuCrate {
                     name: name.to_string(),
                     dir,
+                    deps,
                 });
             }
         }
@@ -97,57 +107,100 @@ impl Workspace {
         })
     }
 
-    /// `cargo build [--release] -p <crate> --features <crate>/export --lib`; the path of the
-    /// built shared library, from cargo's JSON artifact messages. One crate per invocation, so
-    /// that the `export` feature of one FMU crate never leaks into another one that depends on it.
+    /// Build one crate's cdylib; the path of the shared library.
     pub fn build(&self, c: &FmuCrate, debug: bool) -> Result<PathBuf> {
-        let mut cmd = Command::new(cargo());
-        cmd.current_dir(&self.root)
-            .args(["build", "-p", &c.name, "--features"]);
-        cmd.arg(format!("{}/export", c.name)).arg("--lib");
-        if !debug {
-            cmd.arg("--release");
+        let mut m = self.build_many(&[c], debug)?;
+        m.pop().map(|(_, p)| p).context("no library built")
+    }
+
+    /// Build the cdylibs of `crates` with `cargo build --profile fmu-release -p <c> --features <c>/export
+    /// --lib`: in one cargo invocation when no crate in the set depends on another one (so no
+    /// `export` feature can leak into a dependent's library), else one invocation per crate.
+    /// Returns (crate name, path of the `.so`) in the order given, from cargo's JSON artifact
+    /// messages (so a custom target dir or lib name is followed).
+    pub fn build_many(&self, crates: &[&FmuCrate], debug: bool) -> Result<Vec<(String, PathBuf)>> {
+        let coupled = crates
+            .iter()
+            .any(|c| crates.iter().any(|o| c.deps.contains(&o.name)));
+        let groups: Vec<Vec<&FmuCrate>> = if coupled {
+            crates.iter().map(|c| vec![*c]).collect()
+        } else {
+            vec![crates.to_vec()]
+        };
+        let mut out = Vec::new();
+        for g in groups {
+            let built = self.cargo_build(&g, debug)?;
+            for c in &g {
+                let so = built
+                    .iter()
+                    .find(|(dir, _)| dir == &c.dir)
+                    .map(|(_, so)| so.clone())
+                    .with_context(|| format!("cargo built {} but reported no cdylib .so (is crate-type = [\"cdylib\", \"rlib\"] set?)", c.name))?;
+                out.push((c.name.clone(), so));
+            }
         }
+        Ok(out)
+    }
+
+    fn cargo_build(&self, g: &[&FmuCrate], debug: bool) -> Result<Vec<(PathBuf, PathBuf)>> {
+        let mut cmd = Command::new(cargo());
+        cmd.current_dir(&self.root).arg("build");
+        for c in g {
+            cmd.args(["-p", &c.name]);
+        }
+        let features: Vec<String> = g.iter().map(|c| format!("{}/export", c.name)).collect();
+        cmd.args(["--features", &features.join(","), "--lib"]);
+        cmd.args(["--profile", if debug { "fmu-debug" } else { "fmu-release" }]);
         cmd.args(["--message-format", "json-render-diagnostics"]);
         cmd.stdout(Stdio::piped()).stderr(Stdio::inherit());
+        let names: Vec<&str> = g.iter().map(|c| c.name.as_str()).collect();
         eprintln!(
             "xtask: building {} ({})",
-            c.name,
-            if debug { "dev" } else { "release" }
+            names.join(", "),
+            if debug {
+                "profile fmu-debug"
+            } else {
+                "profile fmu-release"
+            }
         );
         let out = cmd
             .output()
-            .with_context(|| format!("running cargo build for {}", c.name))?;
+            .with_context(|| format!("running cargo build for {}", names.join(", ")))?;
         if !out.status.success() {
             bail!(
-                "cargo build -p {} --features {}/export failed ({})",
-                c.name,
-                c.name,
+                "cargo build --features {} failed ({})",
+                features.join(","),
                 out.status
             );
         }
-        let mut found = None;
+        let mut found = Vec::new();
         for line in out.stdout.split(|&b| b == b'\n') {
             let Ok(m) = serde_json::from_slice::<serde_json::Value>(line) else {
                 continue;
             };
-            if m["reason"] != "compiler-artifact" || m["package_id"].as_str().is_none() {
+            if m["reason"] != "compiler-artifact" {
                 continue;
             }
             let kinds = &m["target"]["kind"];
-            let is_cdylib = kinds
+            if !kinds
                 .as_array()
-                .is_some_and(|k| k.iter().any(|x| x == "cdylib"));
-            let manifest = m["manifest_path"].as_str().map(PathBuf::from);
-            if !is_cdylib || manifest.as_deref().and_then(Path::parent) != Some(c.dir.as_path()) {
+                .is_some_and(|k| k.iter().any(|x| x == "cdylib"))
+            {
                 continue;
             }
+            let Some(dir) = m["manifest_path"]
+                .as_str()
+                .and_then(|p| Path::new(p).parent())
+                .map(Path::to_path_buf)
+            else {
+                continue;
+            };
             for f in m["filenames"].as_array().into_iter().flatten() {
                 if let Some(f) = f.as_str().filter(|f| f.ends_with(".so")) {
-                    found = Some(PathBuf::from(f));
+                    found.push((dir.clone(), PathBuf::from(f)));
                 }
             }
         }
-        found.with_context(|| format!("cargo built {} but reported no cdylib .so (is crate-type = [\"cdylib\", \"rlib\"] set?)", c.name))
+        Ok(found)
     }
 }
