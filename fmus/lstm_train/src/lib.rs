@@ -3,3 +3,4 @@
 
 pub mod data;
 pub mod fit_ar;
+pub mod lstm;

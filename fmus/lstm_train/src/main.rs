@@ -2,6 +2,8 @@
 //!
 //! Commands:
 //! * `fit-ar [--order P] [--out FILE] [--sweep]`: fit the AR coefficients.
+//! * `train [--hidden H] [--epochs E] [--lr LR] [--window N] [--out FILE] [--seed S] ...`: train
+//!   the windowed LSTM (options: `lstm_train::lstm::TrainConfig::from_args`).
 
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
@@ -44,6 +46,7 @@ fn main() -> Result<()> {
                 .with_context(|| format!("writing {}", out.display()))?;
             println!("wrote AR({p}) coefficients to {}", out.display());
         }
+        "train" => lstm_train::lstm::run_cli(&args[1..], &workspace_root())?,
         other => bail!("unknown command {other}"),
     }
     Ok(())

@@ -1,0 +1,213 @@
+//! `predictor_lstm`: the paper's LSTM motion predictor (Sect. 3.1, Fig. 8, Table 2).
+//!
+//! Network: one LSTM layer (Eq. 20, gate order i, f, g, o as PyTorch/candle) over the last
+//! n = 250 samples (25 s at 0.1 s) of x_t = [heave/s_h, pitch/s_p]; its final hidden state h_n
+//! (size H) → FC 512 → ReLU → FC 512 → ReLU → FC 2m (m = 50): 50 normalised heave points then 50
+//! pitch points at t + 0.1 … t + 5.0 s. The paper gives no activation between the FC layers;
+//! ReLU is our choice. Normalisation: s_h, s_p are the training-set stds, stored with the
+//! weights (`norm.scale`).
+//!
+//! The prediction at `horizon` interpolates linearly between the two output points bracketing
+//! it (point 0 = the current sample). Weights: `resources/lstm.safetensors`, trained by
+//! `cargo run -p lstm_train --release -- train` (see `fmus/PREDICTORS.md`); read with the
+//! `safetensors` crate, forward pass in [`net`] (no ML framework in the FMU).
+#![deny(unsafe_code)]
+
+pub mod net;
+
+pub use net::{LstmNet, WeightsError};
+
+use fmi2_export::{InstantiateContext, ModelError};
+use predictor_common::{Config, Predictor, PredictorFmu};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Weights file inside the FMU's `resources/`.
+pub const WEIGHTS_FILE: &str = "lstm.safetensors";
+
+/// The windowed LSTM predictor.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Lstm {
+    /// Read-only weights, shared between FMU state copies.
+    pub net: Arc<LstmNet>,
+}
+
+impl Lstm {
+    /// Load from a weights file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
+        let net = LstmNet::from_file(path).map_err(|e| ModelError::Error(e.to_string()))?;
+        Ok(Lstm { net: Arc::new(net) })
+    }
+}
+
+/// Linear interpolation of a trajectory `traj[k]` at (k+1)·dt, with `current` at 0.
+pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
+    if horizon_s <= 0.0 || traj.is_empty() {
+        return current;
+    }
+    let x = (horizon_s / dt_s).min(traj.len() as f64);
+    let k = x.ceil().max(1.0) as usize; // 1-based index of the upper point
+    let hi = traj[k - 1];
+    let lo = if k >= 2 { traj[k - 2] } else { current };
+    let s = x - (k - 1) as f64;
+    lo + s * (hi - lo)
+}
+
+impl Predictor for Lstm {
+    const MODEL_IDENTIFIER: &'static str = "predictor_lstm";
+    const DESCRIPTION: &'static str =
+        "Barge heave/pitch predictor: the paper's LSTM (window 25 s, 5 s trajectory), hand-written forward pass";
+
+    fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
+        let dir = ctx.resource_dir.ok_or_else(|| {
+            ModelError::Error(format!(
+                "predictor_lstm: no resource directory given; {WEIGHTS_FILE} is needed"
+            ))
+        })?;
+        Self::from_file(&dir.join(WEIGHTS_FILE))
+    }
+
+    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
+            return Err(ModelError::Error(format!(
+                "sample_period: the LSTM was trained at {} s, found {} s",
+                self.net.dt_s, cfg.sample_period_s
+            )));
+        }
+        if cfg.horizon_s > self.net.horizon_steps as f64 * self.net.dt_s + 1e-9 {
+            return Err(ModelError::Error(format!(
+                "horizon: the LSTM predicts at most {} s, found {} s",
+                self.net.horizon_steps as f64 * self.net.dt_s,
+                cfg.horizon_s
+            )));
+        }
+        Ok(())
+    }
+
+    fn history_len(&self) -> usize {
+        self.net.window
+    }
+
+    fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError> {
+        let traj = self.net.predict_trajectory(window);
+        let m = self.net.horizon_steps;
+        let cur = window.last().copied().unwrap_or([0.0; 2]);
+        Ok([
+            interpolate(cur[0], &traj[..m], horizon_s, self.net.dt_s),
+            interpolate(cur[1], &traj[m..], horizon_s, self.net.dt_s),
+        ])
+    }
+}
+
+/// The FMU model type.
+pub type LstmFmu = PredictorFmu<Lstm>;
+
+#[cfg(test)]
+fmi2_export::conformance_tests!(LstmFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn resources() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("resources")
+    }
+
+    #[test]
+    fn satisfies_the_predictor_contract() {
+        predictor_common::testing::check_contract::<Lstm>(Some(&resources()), &[]);
+    }
+
+    #[test]
+    fn interpolation_brackets() {
+        let t = [1.0, 2.0, 3.0];
+        assert_eq!(interpolate(0.0, &t, 0.0, 0.1), 0.0);
+        assert!((interpolate(0.0, &t, 0.05, 0.1) - 0.5).abs() < 1e-12);
+        assert!((interpolate(0.0, &t, 0.25, 0.1) - 2.5).abs() < 1e-12);
+        assert!((interpolate(0.0, &t, 0.3, 0.1) - 3.0).abs() < 1e-12);
+    }
+
+    fn tmp(name: &str) -> PathBuf {
+        let d =
+            std::env::temp_dir().join(format!("predictor_lstm_test_{}_{name}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn expect_error(dir: &std::path::Path, must_contain: &[&str]) {
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resource_dir: Some(dir),
+        };
+        match Lstm::load(&ctx) {
+            Err(ModelError::Error(m)) => {
+                for s in must_contain {
+                    assert!(m.contains(s), "message {m:?} lacks {s:?}");
+                }
+            }
+            other => panic!("expected ModelError::Error, got {:?}", other.map(|_| ())),
+        }
+    }
+
+    #[test]
+    fn missing_weights_name_the_file() {
+        expect_error(&tmp("missing"), &[WEIGHTS_FILE]);
+    }
+
+    #[test]
+    fn truncated_weights_name_the_file() {
+        let d = tmp("truncated");
+        let bytes = std::fs::read(resources().join(WEIGHTS_FILE)).unwrap();
+        std::fs::write(d.join(WEIGHTS_FILE), &bytes[..bytes.len() / 2]).unwrap();
+        expect_error(&d, &[WEIGHTS_FILE]);
+    }
+
+    #[test]
+    fn wrong_shape_names_tensor_and_expected_shape() {
+        let d = tmp("shape");
+        let net = LstmNet::from_file(&resources().join(WEIGHTS_FILE)).unwrap();
+        let mut bytes_of = net.to_tensors();
+        // Drop one row of fc2.weight.
+        for (name, shape, data) in bytes_of.iter_mut() {
+            if name == "fc2.weight" {
+                shape[0] -= 1;
+                data.truncate(shape.iter().product::<usize>());
+            }
+        }
+        std::fs::write(
+            d.join(WEIGHTS_FILE),
+            net::serialize(&bytes_of, &net.metadata(), safetensors::Dtype::F32).unwrap(),
+        )
+        .unwrap();
+        let fc = net.fc.to_string();
+        expect_error(&d, &[WEIGHTS_FILE, "fc2.weight", &format!("[{fc}, {fc}]")]);
+        // And a missing tensor.
+        let d = tmp("missing_tensor");
+        let fewer: Vec<_> = net
+            .to_tensors()
+            .into_iter()
+            .filter(|t| t.0 != "lstm.bias_hh_l0")
+            .collect();
+        std::fs::write(
+            d.join(WEIGHTS_FILE),
+            net::serialize(&fewer, &net.metadata(), safetensors::Dtype::F16).unwrap(),
+        )
+        .unwrap();
+        expect_error(&d, &[WEIGHTS_FILE, "lstm.bias_hh_l0", "missing"]);
+    }
+
+    #[test]
+    fn serialisation_round_trip() {
+        let net = LstmNet::from_file(&resources().join(WEIGHTS_FILE)).unwrap();
+        // The shipped weights are F16: stored again as F16 or F32 they read back identically.
+        for dtype in [safetensors::Dtype::F16, safetensors::Dtype::F32] {
+            let bytes = net::serialize(&net.to_tensors(), &net.metadata(), dtype).unwrap();
+            let again = LstmNet::from_bytes(&bytes, "round-trip").unwrap();
+            assert_eq!(net, again);
+        }
+    }
+}
+
+#[cfg(feature = "export")]
+fmi2_export::export_fmu!(LstmFmu);

@@ -1,0 +1,434 @@
+//! The LSTM network's weights (safetensors) and its forward pass (Eq. 20 + three FC layers).
+//!
+//! Tensors (F16 or F32, PyTorch/candle-nn names and layouts, row-major `[out, in]`; the shipped
+//! file stores F16 to stay under 1 MB, the FC 512 x 512 layer alone being 1 MB in F32):
+//!
+//! | name | shape |
+//! |---|---|
+//! | `lstm.weight_ih_l0` | [4H, 2] |
+//! | `lstm.weight_hh_l0` | [4H, H] |
+//! | `lstm.bias_ih_l0`, `lstm.bias_hh_l0` | [4H] |
+//! | `fc1.weight`, `fc1.bias` | [F, H], [F] |
+//! | `fc2.weight`, `fc2.bias` | [F, F], [F] |
+//! | `fc3.weight`, `fc3.bias` | [2m, F], [2m] |
+//! | `norm.scale` | [2] (heave [m], pitch [rad] divisors) |
+//!
+//! Metadata (`__metadata__`, strings): `format` = `predictor_lstm/1`, `hidden` (H), `fc` (F),
+//! `window` (n), `horizon_steps` (m), `dt_s`, plus free-text `trained_by`, `training`.
+//! Gate order in the 4H rows: i, f, g, o. Weights are held as f32 (F16 widened exactly);
+//! dot products accumulate in f64.
+
+use safetensors::{Dtype, SafeTensors};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Format tag in the metadata.
+pub const FORMAT: &str = "predictor_lstm/1";
+
+/// A weights file problem, with the file and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightsError(pub String);
+
+impl std::fmt::Display for WeightsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for WeightsError {}
+
+/// The network and its metadata.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LstmNet {
+    pub hidden: usize,
+    pub fc: usize,
+    pub window: usize,
+    pub horizon_steps: usize,
+    pub dt_s: f64,
+    /// Input/output divisors: heave [m], pitch [rad].
+    pub scale: [f64; 2],
+    pub trained_by: String,
+    pub training: String,
+    pub w_ih: Vec<f32>,
+    pub w_hh: Vec<f32>,
+    pub b_ih: Vec<f32>,
+    pub b_hh: Vec<f32>,
+    pub fc1_w: Vec<f32>,
+    pub fc1_b: Vec<f32>,
+    pub fc2_w: Vec<f32>,
+    pub fc2_b: Vec<f32>,
+    pub fc3_w: Vec<f32>,
+    pub fc3_b: Vec<f32>,
+}
+
+/// (name, shape, data) of one tensor.
+pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
+
+fn meta_usize(
+    meta: &HashMap<String, String>,
+    key: &str,
+    file: &str,
+) -> Result<usize, WeightsError> {
+    meta.get(key)
+        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?
+        .parse()
+        .map_err(|_| {
+            WeightsError(format!(
+                "{file}: metadata '{key}': expected an unsigned integer, found {:?}",
+                meta[key]
+            ))
+        })
+}
+
+impl LstmNet {
+    /// Read and validate a weights file.
+    pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))?;
+        Self::from_bytes(&bytes, &path.display().to_string())
+    }
+
+    /// Parse and validate; `file` names the source in messages.
+    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
+        let st = SafeTensors::deserialize(bytes).map_err(|e| {
+            WeightsError(format!(
+                "{file}: not a valid safetensors file (truncated?): {e}"
+            ))
+        })?;
+        let (_, md) = SafeTensors::read_metadata(bytes)
+            .map_err(|e| WeightsError(format!("{file}: not a valid safetensors file: {e}")))?;
+        let meta = md.metadata().clone().unwrap_or_default();
+        match meta.get("format") {
+            Some(f) if f == FORMAT => {}
+            other => {
+                return Err(WeightsError(format!(
+                    "{file}: metadata 'format': expected \"{FORMAT}\", found {other:?}"
+                )))
+            }
+        }
+        let hidden = meta_usize(&meta, "hidden", file)?;
+        let fc = meta_usize(&meta, "fc", file)?;
+        let window = meta_usize(&meta, "window", file)?;
+        let horizon_steps = meta_usize(&meta, "horizon_steps", file)?;
+        let dt_s: f64 = meta
+            .get("dt_s")
+            .and_then(|s| s.parse().ok())
+            .filter(|d: &f64| *d > 0.0)
+            .ok_or_else(|| {
+                WeightsError(format!(
+                    "{file}: metadata 'dt_s': expected a positive number"
+                ))
+            })?;
+        if hidden == 0 || fc == 0 || window == 0 || horizon_steps == 0 {
+            return Err(WeightsError(format!(
+                "{file}: hidden, fc, window, horizon_steps must be >= 1"
+            )));
+        }
+        let get = |name: &str, shape: &[usize]| -> Result<Vec<f32>, WeightsError> {
+            let t = st.tensor(name).map_err(|_| {
+                WeightsError(format!(
+                    "{file}: tensor '{name}' missing (expected shape {shape:?})"
+                ))
+            })?;
+            if t.shape() != shape {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': expected shape {shape:?}, found {:?}",
+                    t.shape()
+                )));
+            }
+            let v: Vec<f32> = match t.dtype() {
+                Dtype::F32 => t
+                    .data()
+                    .chunks_exact(4)
+                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                    .collect(),
+                Dtype::F16 => t
+                    .data()
+                    .chunks_exact(2)
+                    .map(|b| f16_to_f32(u16::from_le_bytes([b[0], b[1]])))
+                    .collect(),
+                other => {
+                    return Err(WeightsError(format!(
+                        "{file}: tensor '{name}': expected dtype F16 or F32, found {other:?}"
+                    )))
+                }
+            };
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': non-finite values"
+                )));
+            }
+            Ok(v)
+        };
+        let (h4, m2) = (4 * hidden, 2 * horizon_steps);
+        let scale = get("norm.scale", &[2])?;
+        if !(scale[0] > 0.0 && scale[1] > 0.0) {
+            return Err(WeightsError(format!(
+                "{file}: tensor 'norm.scale': expected positive values, found {scale:?}"
+            )));
+        }
+        Ok(LstmNet {
+            hidden,
+            fc,
+            window,
+            horizon_steps,
+            dt_s,
+            scale: [scale[0] as f64, scale[1] as f64],
+            trained_by: meta.get("trained_by").cloned().unwrap_or_default(),
+            training: meta.get("training").cloned().unwrap_or_default(),
+            w_ih: get("lstm.weight_ih_l0", &[h4, 2])?,
+            w_hh: get("lstm.weight_hh_l0", &[h4, hidden])?,
+            b_ih: get("lstm.bias_ih_l0", &[h4])?,
+            b_hh: get("lstm.bias_hh_l0", &[h4])?,
+            fc1_w: get("fc1.weight", &[fc, hidden])?,
+            fc1_b: get("fc1.bias", &[fc])?,
+            fc2_w: get("fc2.weight", &[fc, fc])?,
+            fc2_b: get("fc2.bias", &[fc])?,
+            fc3_w: get("fc3.weight", &[m2, fc])?,
+            fc3_b: get("fc3.bias", &[m2])?,
+        })
+    }
+
+    /// All tensors with their names and shapes (the file's content).
+    pub fn to_tensors(&self) -> Vec<NamedTensor> {
+        let (h, f, h4, m2) = (
+            self.hidden,
+            self.fc,
+            4 * self.hidden,
+            2 * self.horizon_steps,
+        );
+        vec![
+            ("lstm.weight_ih_l0".into(), vec![h4, 2], self.w_ih.clone()),
+            ("lstm.weight_hh_l0".into(), vec![h4, h], self.w_hh.clone()),
+            ("lstm.bias_ih_l0".into(), vec![h4], self.b_ih.clone()),
+            ("lstm.bias_hh_l0".into(), vec![h4], self.b_hh.clone()),
+            ("fc1.weight".into(), vec![f, h], self.fc1_w.clone()),
+            ("fc1.bias".into(), vec![f], self.fc1_b.clone()),
+            ("fc2.weight".into(), vec![f, f], self.fc2_w.clone()),
+            ("fc2.bias".into(), vec![f], self.fc2_b.clone()),
+            ("fc3.weight".into(), vec![m2, f], self.fc3_w.clone()),
+            ("fc3.bias".into(), vec![m2], self.fc3_b.clone()),
+            (
+                "norm.scale".into(),
+                vec![2],
+                vec![self.scale[0] as f32, self.scale[1] as f32],
+            ),
+        ]
+    }
+
+    /// The metadata strings.
+    pub fn metadata(&self) -> HashMap<String, String> {
+        let mut m = HashMap::new();
+        m.insert("format".into(), FORMAT.into());
+        m.insert("hidden".into(), self.hidden.to_string());
+        m.insert("fc".into(), self.fc.to_string());
+        m.insert("window".into(), self.window.to_string());
+        m.insert("horizon_steps".into(), self.horizon_steps.to_string());
+        m.insert("dt_s".into(), self.dt_s.to_string());
+        m.insert("trained_by".into(), self.trained_by.clone());
+        m.insert("training".into(), self.training.clone());
+        m
+    }
+
+    /// One LSTM step (Eq. 20) on normalised input `x`, updating `h`, `c` in place.
+    /// `gates` is scratch of length 4H.
+    pub fn step(&self, x: [f64; 2], h: &mut [f64], c: &mut [f64], gates: &mut [f64]) {
+        let n = self.hidden;
+        for (r, g) in gates.iter_mut().enumerate() {
+            let mut acc = self.b_ih[r] as f64 + self.b_hh[r] as f64;
+            acc += self.w_ih[2 * r] as f64 * x[0] + self.w_ih[2 * r + 1] as f64 * x[1];
+            let row = &self.w_hh[r * n..(r + 1) * n];
+            for (w, hv) in row.iter().zip(h.iter()) {
+                acc += *w as f64 * hv;
+            }
+            *g = acc;
+        }
+        let sig = |v: f64| 1.0 / (1.0 + (-v).exp());
+        for j in 0..n {
+            let i = sig(gates[j]);
+            let f = sig(gates[n + j]);
+            let g = gates[2 * n + j].tanh();
+            let o = sig(gates[3 * n + j]);
+            c[j] = f * c[j] + i * g;
+            h[j] = o * c[j].tanh();
+        }
+    }
+
+    /// The FC head on a final hidden state: 2m normalised outputs.
+    pub fn head(&self, h: &[f64]) -> Vec<f64> {
+        let dense = |w: &[f32], b: &[f32], x: &[f64], relu: bool| -> Vec<f64> {
+            let k = x.len();
+            b.iter()
+                .enumerate()
+                .map(|(r, bv)| {
+                    let mut acc = *bv as f64;
+                    for (wv, xv) in w[r * k..(r + 1) * k].iter().zip(x) {
+                        acc += *wv as f64 * xv;
+                    }
+                    if relu {
+                        acc.max(0.0)
+                    } else {
+                        acc
+                    }
+                })
+                .collect()
+        };
+        let a1 = dense(&self.fc1_w, &self.fc1_b, h, true);
+        let a2 = dense(&self.fc2_w, &self.fc2_b, &a1, true);
+        dense(&self.fc3_w, &self.fc3_b, &a2, false)
+    }
+
+    /// Forward pass on a normalised window (oldest first, any length): 2m normalised outputs.
+    pub fn forward_normalised(&self, x: &[[f64; 2]]) -> Vec<f64> {
+        let mut h = vec![0.0; self.hidden];
+        let mut c = vec![0.0; self.hidden];
+        let mut gates = vec![0.0; 4 * self.hidden];
+        for s in x {
+            self.step(*s, &mut h, &mut c, &mut gates);
+        }
+        self.head(&h)
+    }
+
+    /// Predicted trajectory in SI units from the newest `window` samples of `samples`
+    /// (oldest first): heave at t+dt…t+m·dt [m] then pitch [rad].
+    pub fn predict_trajectory(&self, samples: &[[f64; 2]]) -> Vec<f64> {
+        let start = samples.len().saturating_sub(self.window);
+        let x: Vec<[f64; 2]> = samples[start..]
+            .iter()
+            .map(|s| [s[0] / self.scale[0], s[1] / self.scale[1]])
+            .collect();
+        let mut y = self.forward_normalised(&x);
+        let m = self.horizon_steps;
+        for (k, v) in y.iter_mut().enumerate() {
+            *v *= if k < m { self.scale[0] } else { self.scale[1] };
+        }
+        y
+    }
+}
+
+/// Serialise tensors and metadata to safetensors bytes, storing every tensor as `dtype`
+/// (`Dtype::F32`, or `Dtype::F16` rounded to nearest even).
+pub fn serialize(
+    tensors: &[NamedTensor],
+    metadata: &HashMap<String, String>,
+    dtype: Dtype,
+) -> Result<Vec<u8>, WeightsError> {
+    let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = tensors
+        .iter()
+        .map(|(n, s, d)| {
+            let raw: Vec<u8> = match dtype {
+                Dtype::F32 => d.iter().flat_map(|v| v.to_le_bytes()).collect(),
+                Dtype::F16 => d
+                    .iter()
+                    .flat_map(|v| f32_to_f16(*v).to_le_bytes())
+                    .collect(),
+                other => {
+                    return Err(WeightsError(format!(
+                        "tensor '{n}': cannot store as {other:?} (F16 or F32)"
+                    )))
+                }
+            };
+            Ok((n.clone(), s.clone(), raw))
+        })
+        .collect::<Result<_, _>>()?;
+    let views: Vec<(String, safetensors::tensor::TensorView<'_>)> = bytes
+        .iter()
+        .map(|(n, s, d)| {
+            safetensors::tensor::TensorView::new(dtype, s.clone(), d)
+                .map(|v| (n.clone(), v))
+                .map_err(|e| WeightsError(format!("tensor '{n}': {e}")))
+        })
+        .collect::<Result<_, _>>()?;
+    safetensors::serialize(views, Some(metadata.clone()))
+        .map_err(|e| WeightsError(format!("serialise: {e}")))
+}
+
+/// IEEE 754 binary16 bits to f32 (exact: every f16 value is an f32 value).
+pub fn f16_to_f32(bits: u16) -> f32 {
+    let sign = ((bits >> 15) as u32) << 31;
+    let exp = ((bits >> 10) & 0x1f) as u32;
+    let man = (bits & 0x3ff) as u32;
+    let v = match (exp, man) {
+        (0, 0) => sign,
+        // Subnormal: man * 2^-24.
+        (0, m) => {
+            let v = m as f32 * f32::powi(2.0, -24);
+            return if sign != 0 { -v } else { v };
+        }
+        (0x1f, 0) => sign | 0x7f80_0000,
+        (0x1f, m) => sign | 0x7fc0_0000 | (m << 13),
+        (e, m) => sign | ((e + 127 - 15) << 23) | (m << 13),
+    };
+    f32::from_bits(v)
+}
+
+/// f32 to IEEE 754 binary16 bits, rounded to nearest, ties to even (overflow to infinity).
+pub fn f32_to_f16(x: f32) -> u16 {
+    let b = x.to_bits();
+    let sign = ((b >> 16) & 0x8000) as u16;
+    let exp = ((b >> 23) & 0xff) as i32;
+    let man = b & 0x7f_ffff;
+    if exp == 0xff {
+        return sign | 0x7c00 | if man != 0 { 0x200 } else { 0 };
+    }
+    let e = exp - 127 + 15;
+    if e >= 0x1f {
+        return sign | 0x7c00;
+    }
+    if e <= 0 {
+        // Subnormal or zero in f16: value = m * 2^-24 with m = round(|x| * 2^24).
+        if e < -10 {
+            return sign;
+        }
+        let full = man | 0x80_0000; // 24-bit significand, value = full * 2^(exp-127-23)
+        let shift = (14 - e) as u32; // bits to drop to reach units of 2^-24
+        let q = full >> shift;
+        let rem = full & ((1 << shift) - 1);
+        let half = 1 << (shift - 1);
+        let q = if rem > half || (rem == half && q & 1 == 1) {
+            q + 1
+        } else {
+            q
+        };
+        return sign | q as u16;
+    }
+    let q = ((e as u32) << 10) | (man >> 13);
+    let rem = man & 0x1fff;
+    let q = if rem > 0x1000 || (rem == 0x1000 && q & 1 == 1) {
+        q + 1
+    } else {
+        q
+    };
+    // A carry into the exponent is correct rounding (up to infinity at the top).
+    sign | q as u16
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f16_round_trip_and_rounding() {
+        // Every f16 bit pattern (but NaNs) survives f16 -> f32 -> f16.
+        for bits in 0..=u16::MAX {
+            let x = f16_to_f32(bits);
+            if !x.is_nan() {
+                assert_eq!(f32_to_f16(x), bits, "bits {bits:#06x} -> {x}");
+            }
+        }
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x0001), f32::powi(2.0, -24));
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        // Ties to even: 1 + 2^-11 lies halfway between 1 and 1 + 2^-10.
+        assert_eq!(f32_to_f16(1.0 + f32::powi(2.0, -11)), 0x3c00);
+        assert_eq!(f32_to_f16(1.0 + 3.0 * f32::powi(2.0, -11)), 0x3c02);
+        assert_eq!(f32_to_f16(1e6), 0x7c00);
+        assert_eq!(f32_to_f16(1e-9), 0);
+        // Relative error of rounding <= 2^-11 for normal values.
+        for x in [0.1f32, -0.337, 3.14159, 1234.5, 7.0e-5] {
+            let y = f16_to_f32(f32_to_f16(x));
+            assert!(((y - x) / x).abs() <= f32::powi(2.0, -11), "{x} -> {y}");
+        }
+    }
+}
