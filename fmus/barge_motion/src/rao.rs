@@ -63,15 +63,22 @@ fn unwrap_phase(p: &mut [f64]) {
     use std::f64::consts::PI;
     for i in 1..p.len() {
         let mut d = p[i] - p[i - 1];
-        while d > PI {
-            d -= 2.0 * PI;
-        }
-        while d < -PI {
-            d += 2.0 * PI;
+        // One reduction into (−π, π] instead of a ±2π loop: the loop never ends for a phase
+        // jump of 1e300 rad (d − 2π == d).
+        if d > PI || d < -PI {
+            d -= 2.0 * PI * ((d + PI) / (2.0 * PI)).floor();
+            if d <= -PI {
+                d += 2.0 * PI;
+            }
         }
         p[i] = p[i - 1] + d;
     }
 }
+
+/// Largest RAO amplitude accepted (|heave| [m/m], |pitch| [rad/m]).
+pub const MAX_AMPLITUDE: f64 = 1e3;
+/// Largest |phase| accepted [rad].
+pub const MAX_ABS_PHASE_RAD: f64 = 1e3;
 
 impl RaoTable {
     /// Read a table with the columns of [`CSV_COLUMNS`] (any order, extra columns ignored;
@@ -148,10 +155,10 @@ impl RaoTable {
                 (None, Some(c)) => 2.0 * std::f64::consts::PI / get(c, "period_s")?,
                 (None, None) => return Err(ferr(hline + 1, "missing column 'omega_rad_s'".into())),
             };
-            if !(omega > 0.0) {
+            if !(omega > 0.0 && omega.is_finite()) {
                 return Err(ferr(
                     ln + 1,
-                    format!("column 'omega_rad_s': {omega} must be > 0"),
+                    format!("column 'omega_rad_s': a finite ω > 0 expected, found {omega}"),
                 ));
             }
             let ha = get(idx[0], need[0])?;
@@ -160,6 +167,18 @@ impl RaoTable {
             let pp = get(idx[3], need[3])?;
             if ha < 0.0 || pa < 0.0 {
                 return Err(ferr(ln + 1, "amplitudes must be >= 0".into()));
+            }
+            if ha > MAX_AMPLITUDE || pa > MAX_AMPLITUDE {
+                return Err(ferr(
+                    ln + 1,
+                    format!("amplitudes <= {MAX_AMPLITUDE:e} expected, found {ha} and {pa}"),
+                ));
+            }
+            if hp.abs() > MAX_ABS_PHASE_RAD || pp.abs() > MAX_ABS_PHASE_RAD {
+                return Err(ferr(
+                    ln + 1,
+                    format!("|phase| <= {MAX_ABS_PHASE_RAD:e} rad expected, found {hp} and {pp}"),
+                ));
             }
             rows.push([omega, ha, hp, pa, pp]);
         }
@@ -364,5 +383,45 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("/nonexistent/rao.csv"));
+    }
+
+    /// Found reviewing the resource_readers fuzz finding: a phase jump of 1e300 rad hung `unwrap_phase`
+    /// (d − 2π == d); a period of 1e-320 s gave ω = ∞; amplitudes / phases of 1e308 gave
+    /// non-finite RAOs between the rows.
+    #[test]
+    fn fuzz_huge_phase_period_and_amplitude_are_refused() {
+        let h = CSV_COLUMNS.join(",");
+        let e = RaoTable::from_csv_str(
+            &format!("{h}\n10,0.6,1,1e300,0.01,0\n12,0.5,1,0,0.01,0\n"),
+            "my.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 2") && e.contains("phase"), "{e}");
+        let e = RaoTable::from_csv_str(
+            "period_s,heave_amp_m_per_m,heave_phase_rad,pitch_amp_rad_per_m,pitch_phase_rad\n1e-320,1,0,0,0\n10,1,0,0,0\n",
+            "my.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 2") && e.contains("finite"), "{e}");
+        let e = RaoTable::from_csv_str(
+            &format!("{h}\n10,0.6,1e308,0,0.01,0\n12,0.5,1,0,0.01,0\n"),
+            "my.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 2") && e.contains("amplitudes"), "{e}");
+        // Large but accepted phase jumps unwrap in one step, and the RAO stays finite.
+        let t = RaoTable::from_csv_str(
+            &format!("{h}\n10,0.6,1,999,0.01,-999\n12,0.5,1,-999,0.01,999\n"),
+            "my.csv",
+        )
+        .unwrap();
+        let d = t.heave_phase[1] - t.heave_phase[0];
+        assert!(d.abs() <= std::f64::consts::PI + 1e-9, "{d}");
+        let (lo, hi) = t.omega_range();
+        let c = t.heave(0.5 * (lo + hi));
+        assert!(c.re.is_finite() && c.im.is_finite());
     }
 }

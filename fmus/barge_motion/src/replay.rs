@@ -3,7 +3,10 @@
 //! File format: a header line naming the columns, then one row per sample, comma separated.
 //! Required columns `time` [s], `heave` [m], `pitch` [rad, paper convention: positive raises
 //! +x]; optional `wave` [m]; other columns are ignored; `#` lines and blank lines are skipped.
-//! `time` must be strictly increasing and every value finite. Between samples the series is
+//! `time` must be strictly increasing and every value finite, with the plausibility bounds
+//! [`MAX_ABS_TIME_S`], [`MAX_ABS_VALUE`] and [`MIN_TIME_STEP_S`] (so that the interpolant and its
+//! rates stay finite: a file with heave 1e308 or two samples 1e-300 s apart is refused with the
+//! line and column, instead of producing infinite rates). Between samples the series is
 //! interpolated by C1 cubic Hermite with Catmull-Rom (three-point, non-uniform) node slopes
 //! ([`crate::interp::catmull_rom_slopes`]); the rates are the derivative of that interpolant.
 //! A time outside [first, last] is an error naming the file and the time (no extrapolation,
@@ -13,6 +16,13 @@ use crate::interp::{catmull_rom_slopes, hermite};
 use crate::synth::BargeSeries;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Largest |time| accepted [s] (about 32 years).
+pub const MAX_ABS_TIME_S: f64 = 1e9;
+/// Largest |heave| [m], |pitch| [rad] or |wave| [m] accepted.
+pub const MAX_ABS_VALUE: f64 = 1e6;
+/// Smallest time step between two samples accepted [s].
+pub const MIN_TIME_STEP_S: f64 = 1e-9;
 
 /// A bad series file or a time outside it; messages name the file, line and column.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -122,12 +132,31 @@ impl ReplaySeries {
                 if !v.is_finite() {
                     return Err(ferr(ln + 1, name, format!("{s} is not a finite number")));
                 }
+                let bound = if name == "time" {
+                    MAX_ABS_TIME_S
+                } else {
+                    MAX_ABS_VALUE
+                };
+                if v.abs() > bound {
+                    return Err(ferr(
+                        ln + 1,
+                        name,
+                        format!("|value| <= {bound:e} expected, found {s}"),
+                    ));
+                }
                 Ok(v)
             };
             let ti = get(cols[0], "time")?;
             if let Some(&prev) = t.last() {
                 if ti <= prev {
                     return Err(ferr(ln + 1, "time", format!("{ti} s is not after the previous time {prev} s (time must increase strictly)")));
+                }
+                if ti - prev < MIN_TIME_STEP_S {
+                    return Err(ferr(
+                        ln + 1,
+                        "time",
+                        format!("{ti} s is less than {MIN_TIME_STEP_S:e} s after the previous time {prev} s"),
+                    ));
                 }
             }
             t.push(ti);
@@ -279,6 +308,40 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("/no/such/rec.csv"), "{e}");
+    }
+
+    /// Fuzz regression (resource_readers, crash-8825d83e): heave/pitch 1e308 were accepted and
+    /// the Catmull-Rom rate overflowed to infinity; tiny time steps did the same.
+    #[test]
+    fn fuzz_huge_values_and_tiny_steps_are_refused() {
+        let e = ReplaySeries::from_csv_str("time,heave,pitch\n0,0,0\n0.5,1,1e308\n", "rec.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 3") && e.contains("'pitch'") && e.contains("1e308"),
+            "{e}"
+        );
+        let e = ReplaySeries::from_csv_str("time,heave,pitch\n0,0,0\n1e-300,1,0\n", "rec.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("'time'"), "{e}");
+        let e = ReplaySeries::from_csv_str("time,heave,pitch\n0,0,0\n1e300,1,0\n", "rec.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("'time'"), "{e}");
+        // At the bounds everything stays finite.
+        let r = ReplaySeries::from_csv_str(
+            "time,heave,pitch\n0,-1e6,1e6\n1e-9,1e6,-1e6\n1e9,-1e6,1e6\n",
+            "rec.csv",
+        )
+        .unwrap();
+        for t in [0.0, 5e-10, 1e-9, 1.0, 5e8, 1e9] {
+            let s = r.eval(t).unwrap();
+            assert!(
+                s.heave_m.is_finite() && s.heave_rate.is_finite() && s.pitch_rate.is_finite(),
+                "{t}: {s:?}"
+            );
+        }
     }
 
     #[test]
