@@ -26,6 +26,9 @@ use std::path::Path;
 /// Format tag in the metadata.
 pub const FORMAT: &str = "predictor_lstm/1";
 
+/// Largest `hidden`, `fc`, `window` and `horizon_steps` a weights file may declare.
+pub const MAX_SIZE: usize = 1 << 20;
+
 /// A weights file problem, with the file and what was expected.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WeightsError(pub String);
@@ -113,16 +116,30 @@ impl LstmNet {
         let dt_s: f64 = meta
             .get("dt_s")
             .and_then(|s| s.parse().ok())
-            .filter(|d: &f64| *d > 0.0)
+            .filter(|d: &f64| *d > 0.0 && d.is_finite())
             .ok_or_else(|| {
                 WeightsError(format!(
-                    "{file}: metadata 'dt_s': expected a positive number"
+                    "{file}: metadata 'dt_s': expected a finite positive number"
                 ))
             })?;
         if hidden == 0 || fc == 0 || window == 0 || horizon_steps == 0 {
             return Err(WeightsError(format!(
                 "{file}: hidden, fc, window, horizon_steps must be >= 1"
             )));
+        }
+        // Bounded before any size arithmetic or allocation (4·hidden overflowed, and the FMU's
+        // history buffer is allocated from `window`): found writing the resource_readers fuzz target.
+        for (key, v) in [
+            ("hidden", hidden),
+            ("fc", fc),
+            ("window", window),
+            ("horizon_steps", horizon_steps),
+        ] {
+            if v > MAX_SIZE {
+                return Err(WeightsError(format!(
+                    "{file}: metadata '{key}': expected at most {MAX_SIZE}, found {v}"
+                )));
+            }
         }
         let get = |name: &str, shape: &[usize]| -> Result<Vec<f32>, WeightsError> {
             let t = st.tensor(name).map_err(|_| {
@@ -406,6 +423,45 @@ pub fn f32_to_f16(x: f32) -> u16 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A safetensors file with no tensors and the given metadata (JSON object body).
+    fn meta_only(meta: &str) -> Vec<u8> {
+        let mut h = format!("{{\"__metadata__\":{{{meta}}}}}");
+        while h.len() % 8 != 0 {
+            h.push(' ');
+        }
+        let mut b = (h.len() as u64).to_le_bytes().to_vec();
+        b.extend_from_slice(h.as_bytes());
+        b
+    }
+
+    /// Fuzz regression (resource_readers target): `dt_s = "inf"` was accepted, and a huge
+    /// `hidden` / `window` reached `4 * hidden` (overflow) and the FMU's history allocation.
+    #[test]
+    fn fuzz_infinite_dt_and_huge_sizes_are_refused() {
+        let base = |dt: &str, hidden: &str, window: &str| {
+            meta_only(&format!(
+                "\"format\":\"{FORMAT}\",\"hidden\":\"{hidden}\",\"fc\":\"4\",\"window\":\"{window}\",\"horizon_steps\":\"50\",\"dt_s\":\"{dt}\""
+            ))
+        };
+        let e = LstmNet::from_bytes(&base("inf", "3", "30"), "w.safetensors")
+            .unwrap_err()
+            .0;
+        assert!(e.contains("w.safetensors") && e.contains("dt_s"), "{e}");
+        let e = LstmNet::from_bytes(&base("0.1", "18446744073709551615", "30"), "w.safetensors")
+            .unwrap_err()
+            .0;
+        assert!(e.contains("'hidden'") && e.contains("at most"), "{e}");
+        let e = LstmNet::from_bytes(&base("0.1", "3", "4611686018427387904"), "w.safetensors")
+            .unwrap_err()
+            .0;
+        assert!(e.contains("'window'") && e.contains("at most"), "{e}");
+        // Within the bounds the next problem is reported (no tensors here).
+        let e = LstmNet::from_bytes(&base("0.1", "3", "30"), "w.safetensors")
+            .unwrap_err()
+            .0;
+        assert!(e.contains("missing"), "{e}");
+    }
 
     #[test]
     fn f16_round_trip_and_rounding() {
