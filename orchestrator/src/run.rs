@@ -160,7 +160,14 @@ pub fn build(
         None => Recording::AllOutputs,
         Some(v) => Recording::Variables(v.clone()),
     };
-    let mut exe = Execution::new(slaves, dec, &sys.connections, config, t0, h, &recording)?;
+    // a structural error of the algorithm (an algebraic loop) is bad input: name the file
+    let mut exe = Execution::new(slaves, dec, &sys.connections, config, t0, h, &recording)
+        .map_err(|e| match e {
+            ExecError::Algorithm(_) if e.is_input_error() => {
+                ExecError::Input(format!("{}: {e}", sys.source.display()))
+            }
+            e => e,
+        })?;
     let mut values: Vec<(String, String, Value)> = Vec::new();
     for c in &sys.components {
         for (var, v) in &c.parameters {

@@ -409,13 +409,53 @@ fn multi_rate_decimation_steps_slow_instances_with_longer_steps() {
     let m = run(e, 9).unwrap();
     let calls = calls.lock().unwrap().clone();
     assert_eq!(calls, vec![(1.0, 0.75), (1.75, 0.75), (2.5, 0.75)]);
-    // the slow one sees the fast output at its own step times, held in between
+    // the slow one sees the fast output at its own step times (Gauss-Seidel: the fast one's
+    // t_{n+1} value); its output for t_{n+3} is published (and recorded) at t_{n+3}, the
+    // previous one held in between
     let seen = m.col("slow.seen");
     assert_eq!(
         seen,
-        vec![0.0, 1.25, 1.25, 1.25, 2.0, 2.0, 2.0, 2.75, 2.75, 2.75]
+        vec![0.0, 0.0, 0.0, 1.25, 1.25, 1.25, 2.0, 2.0, 2.0, 2.75]
     );
     assert_eq!(m.rows.last().unwrap().1, 1.0 + 9.0 * 0.25);
+}
+
+/// libcosim's `fixed_step_algorithm` timing of a decimated simulator under Jacobi: it steps
+/// at `n % d == 0` with the inputs of `t_n`; its outputs are transferred after the base step
+/// that ends its own step, and a fed-through receiver sees them one macro step later.
+#[test]
+fn multi_rate_jacobi_publishes_when_the_slow_step_ends() {
+    let slow = MockSlave::builder("slow")
+        .real_input("u", 0.0)
+        .real_output("seen", 0.0, &[])
+        .on_step(move |v, _t, _h| {
+            v.reals[1] = v.reals[0];
+            Ok(())
+        })
+        .build();
+    let slaves: Vec<Box<dyn Slave>> = vec![clock("a"), Box::new(slow), adder("b")];
+    let conns = vec![conn("a", "y", "slow", "u"), conn("slow", "seen", "b", "u")];
+    let mut e = Execution::new(
+        slaves,
+        vec![1, 3, 1],
+        &conns,
+        cfg(AlgorithmKind::Jacobi),
+        0.0,
+        0.25,
+        &Recording::AllOutputs,
+    )
+    .unwrap();
+    e.initialize(&[], None).unwrap();
+    let m = run(e, 9).unwrap();
+    // slow steps at t = 0, 0.75, 1.5 with u = a.y there; published at t = 0.75, 1.5, 2.25
+    assert_eq!(
+        m.col("slow.seen"),
+        vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.75, 0.75, 0.75, 1.5]
+    );
+    assert_eq!(
+        m.col("b.y")[1..],
+        [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.75, 1.75, 1.75]
+    );
 }
 
 #[test]

@@ -19,8 +19,14 @@
 //!   `y_B(t_{n+1}) = y_A(t_{n+1}) + 1` (no lag); only connections against the order (cycles)
 //!   lag one step.
 //! * **Multi-rate**: a slave with decimation `d` steps when `n % d == 0`, from `t_n` with
-//!   `h·d`; between its steps its outputs stay in the buffer (zero-order hold) and the inputs
-//!   it receives are those at its step time.
+//!   `h·d`, with the inputs the buffer holds at that point. Its outputs (values at `t_{n+d}`)
+//!   are read into the buffer only in the base step that ends at `t_{n+d}` (`(n+1) % d == 0`:
+//!   at its place in the order for Gauss–Seidel, with the others after the step for Jacobi),
+//!   so no slave and no recorded row sees a value before its time; in between, the buffer
+//!   holds the outputs of its previous step (zero-order hold). This is libcosim's
+//!   `fixed_step_algorithm` convention (it transfers a decimated simulator's outputs when
+//!   `step_counter % d == 0` after the step). A strongly coupled group (below) publishes
+//!   when it steps; give its members decimation 1 (the mechanical loop of the salvage system).
 //! * **Strong coupling** (coupled groups = strongly connected components of the connection
 //!   graph, when enabled): every member's FMU state is saved at `t_n`; the group is stepped in
 //!   Gauss–Seidel order, then the inputs each member received from other members are compared
@@ -797,8 +803,10 @@ impl FixedStepAlgorithm {
                         self.step_one(slaves, i, n, t, h * d as f64)?;
                     }
                 }
+                // A decimated slave publishes when its step has ended in time (libcosim's
+                // `fixed_step_algorithm` transfers at the same point).
                 for u in 0..self.plan.len() {
-                    if self.plan[u].strong || n % self.plan[u].decimation != 0 {
+                    if self.plan[u].strong || (n + 1) % self.plan[u].decimation != 0 {
                         continue;
                     }
                     let i = self.plan[u].members[0];
@@ -813,20 +821,25 @@ impl FixedStepAlgorithm {
             AlgorithmKind::GaussSeidel => {
                 for u in 0..self.plan.len() {
                     let d = self.plan[u].decimation;
-                    if n % d != 0 {
+                    if self.plan[u].strong {
+                        if n % d == 0 {
+                            self.step_group(slaves, u, n, t, h)?;
+                        }
                         continue;
                     }
-                    if self.plan[u].strong {
-                        self.step_group(slaves, u, n, t, h)?;
-                    } else {
-                        let i = self.plan[u].members[0];
-                        let err = |e| AlgorithmError::Slave {
-                            step: n,
-                            time: t,
-                            source: e,
-                        };
+                    let i = self.plan[u].members[0];
+                    let err = |e| AlgorithmError::Slave {
+                        step: n,
+                        time: t,
+                        source: e,
+                    };
+                    if n % d == 0 {
                         self.set_inputs(slaves, i, false).map_err(err)?;
                         self.step_one(slaves, i, n, t, h * d as f64)?;
+                    }
+                    // published in the base step that ends where its own step ends, so
+                    // that no one sees a value before its time
+                    if (n + 1) % d == 0 {
                         self.get_outputs(slaves, i).map_err(err)?;
                     }
                 }

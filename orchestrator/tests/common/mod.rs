@@ -7,22 +7,32 @@ use std::path::{Path, PathBuf};
 /// Compile the C test FMU and pack it as `<dir>/ctest.fmu`.
 pub fn build_ctest_fmu(dir: &Path) -> PathBuf {
     let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    let md = std::fs::read_to_string(fixtures.join("ctest_modelDescription.xml")).unwrap();
+    build_ctest_fmu_with(dir, "ctest.fmu", &md)
+}
+
+/// Compile the C test FMU (once per `dir`) and pack it with the model description `md` as
+/// `<dir>/<file_name>` (variants with other units, types or feedthrough for the checks; the
+/// binary serves Real value references 0..=2 only).
+pub fn build_ctest_fmu_with(dir: &Path, file_name: &str, md: &str) -> PathBuf {
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
     let so = dir.join("ctest.so");
-    let st = std::process::Command::new("cc")
-        .args(["-shared", "-fPIC", "-O2", "-o"])
-        .arg(&so)
-        .arg(fixtures.join("ctest_fmu.c"))
-        .status()
-        .expect("run cc");
-    assert!(st.success(), "cc failed");
-    let fmu = dir.join("ctest.fmu");
+    if !so.is_file() {
+        let st = std::process::Command::new("cc")
+            .args(["-shared", "-fPIC", "-O2", "-o"])
+            .arg(&so)
+            .arg(fixtures.join("ctest_fmu.c"))
+            .status()
+            .expect("run cc");
+        assert!(st.success(), "cc failed");
+    }
+    let fmu = dir.join(file_name);
     let f = std::fs::File::create(&fmu).unwrap();
     let mut z = zip::ZipWriter::new(f);
     let opt = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     z.start_file("modelDescription.xml", opt).unwrap();
-    z.write_all(&std::fs::read(fixtures.join("ctest_modelDescription.xml")).unwrap())
-        .unwrap();
+    z.write_all(md.as_bytes()).unwrap();
     z.start_file("binaries/linux64/ctest.so", opt).unwrap();
     z.write_all(&std::fs::read(&so).unwrap()).unwrap();
     z.add_directory("resources/", opt).unwrap();
