@@ -68,7 +68,7 @@ impl Default for TrainConfig {
     /// The shipped default: see `fmus/predictor_lstm/README.md` for why.
     fn default() -> Self {
         TrainConfig {
-            hidden: 32,
+            hidden: 64,
             fc: 512,
             window: 250,
             horizon_steps: 50,
@@ -77,7 +77,7 @@ impl Default for TrainConfig {
             decay: 0.4,
             decay_every: 4,
             batch: 64,
-            stride: 60,
+            stride: 25,
             seed: 1,
             noisy: false,
         }
@@ -636,9 +636,165 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
         bytes.len(),
         train_s / cfg.epochs.max(1) as f64
     );
+    let t_ev = Instant::now();
     let ev = evaluate(&stored, &test, 5);
+    let n_pred = window_ends(test.input.len(), cfg.window, cfg.horizon_steps)
+        .step_by(5)
+        .count();
+    println!(
+        "inference (FMU forward pass, 1 thread): {:.2} ms per prediction over {n_pred} windows",
+        1e3 * t_ev.elapsed().as_secs_f64() / n_pred as f64
+    );
     print_eval(&test.label, &ev);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candle_core::IndexOp;
+
+    /// The cell in plain candle ops (as `candle_nn::LSTM` writes it), for the gradient check.
+    fn reference_last(net: &CandleNet, x: &Tensor) -> Result<Tensor> {
+        let (b, n, _) = x.dims3()?;
+        let h = net.hidden;
+        let mut hs = Tensor::zeros((b, h), DType::F32, x.device())?;
+        let mut cs = hs.clone();
+        for t in 0..n {
+            let xt = x.i((.., t, ..))?.contiguous()?;
+            let g = xt
+                .matmul(&net.w_ih.as_tensor().t()?)?
+                .broadcast_add(net.b_ih.as_tensor())?
+                .add(
+                    &hs.matmul(&net.w_hh.as_tensor().t()?)?
+                        .broadcast_add(net.b_hh.as_tensor())?,
+                )?;
+            let ch = g.chunk(4, 1)?;
+            let i = candle_nn::ops::sigmoid(&ch[0])?;
+            let f = candle_nn::ops::sigmoid(&ch[1])?;
+            let gg = ch[2].tanh()?;
+            let o = candle_nn::ops::sigmoid(&ch[3])?;
+            cs = ((f * &cs)? + (i * gg)?)?;
+            hs = (o * cs.tanh()?)?;
+        }
+        Ok(hs)
+    }
+
+    #[test]
+    fn fused_cell_gradients_match_plain_candle_ops() {
+        let cfg = TrainConfig {
+            hidden: 5,
+            fc: 7,
+            window: 6,
+            horizon_steps: 3,
+            seed: 9,
+            ..TrainConfig::default()
+        };
+        let dev = Device::Cpu;
+        let net = CandleNet::init(&cfg, &dev).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let xv: Vec<f32> = (0..4 * 6 * 2).map(|_| rng.gen_range(-2.0..2.0)).collect();
+        let yv: Vec<f32> = (0..4 * 6).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let x = Tensor::from_vec(xv, (4, 6, 2), &dev).unwrap();
+        let y = Tensor::from_vec(yv, (4, 6), &dev).unwrap();
+        let fused = net.forward(&x).unwrap();
+        let plain = net.head(&reference_last(&net, &x).unwrap()).unwrap();
+        let d = (&fused - &plain).unwrap().abs().unwrap().max_all().unwrap();
+        assert!(d.to_scalar::<f32>().unwrap() < 1e-6);
+        let g1 = candle_nn::loss::mse(&fused, &y)
+            .unwrap()
+            .backward()
+            .unwrap();
+        let g2 = candle_nn::loss::mse(&plain, &y)
+            .unwrap()
+            .backward()
+            .unwrap();
+        for (k, v) in net.vars().iter().enumerate() {
+            let a = g1
+                .get(v.as_tensor())
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap();
+            let b = g2
+                .get(v.as_tensor())
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap();
+            let scale = b.iter().fold(1e-6f32, |m, v| m.max(v.abs()));
+            for (p, q) in a.iter().zip(&b) {
+                assert!(
+                    (p - q).abs() <= 1e-5 * scale,
+                    "var {k}: fused {p} vs plain {q}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn schedule_and_options() {
+        let c = TrainConfig::paper_schedule();
+        assert_eq!(c.lr_at(0), 1e-4);
+        assert!(
+            (c.lr_at(4) - 4e-5).abs() < 1e-18
+                && (c.lr_at(19) - 1e-4 * 0.4f64.powi(4)).abs() < 1e-18
+        );
+        let a: Vec<String> = "--hidden 8 --lr 0.01 --noisy"
+            .split(' ')
+            .map(String::from)
+            .collect();
+        let c = TrainConfig::from_args(&a).unwrap();
+        assert_eq!((c.hidden, c.lr, c.noisy), (8, 0.01, true));
+        assert!(TrainConfig::from_args(&["--stride".into(), "0".into()]).is_err());
+    }
+
+    #[test]
+    fn training_is_deterministic_by_seed() {
+        std::env::set_var("RAYON_NUM_THREADS", "1");
+        let recs = data::training();
+        let tr = series(&recs[..2], false);
+        let cfg = TrainConfig {
+            hidden: 4,
+            fc: 8,
+            window: 20,
+            horizon_steps: 5,
+            epochs: 2,
+            stride: 400,
+            batch: 16,
+            ..TrainConfig::default()
+        };
+        let run = |c: &TrainConfig| {
+            let (net, scale) = train(c, &tr, None, |_| {}).unwrap();
+            net.to_net(c, scale, String::new()).unwrap()
+        };
+        let a = run(&cfg);
+        assert_eq!(a, run(&cfg), "same seed, same weights");
+        assert_ne!(
+            a.fc3_w,
+            run(&TrainConfig {
+                seed: 2,
+                ..cfg.clone()
+            })
+            .fc3_w
+        );
+    }
+
+    #[test]
+    fn windows_are_aligned() {
+        let s = Series {
+            label: "ramp".into(),
+            input: (0..20).map(|k| [k as f64, -(k as f64)]).collect(),
+            target: (0..20).map(|k| [k as f64, -(k as f64)]).collect(),
+        };
+        assert_eq!(window_ends(20, 5, 3), 4..=16);
+        let (mut x, mut y) = (vec![], vec![]);
+        fill(&s, 4, 5, 3, [1.0, 2.0], &mut x, &mut y);
+        assert_eq!(x, vec![0., -0., 1., -0.5, 2., -1., 3., -1.5, 4., -2.]);
+        assert_eq!(y, vec![5., 6., 7., -2.5, -3., -3.5]);
+    }
 }
 
 /// Fused element-wise LSTM cell ops for candle, with their backward passes.
