@@ -31,17 +31,29 @@ pub enum Variant {
     NoisyAr,
     /// `predictor_wiener.ssd`: as `Noisy` with the Wiener predictor.
     NoisyWiener,
+    /// `predictor_lstm_stream.ssd`: as `Noisy` with the streaming LSTM predictor.
+    NoisyLstmStream,
+    /// `prediction_lstm.ssd`: barge → LSTM predictor only (clean input, 0.1 s base step).
+    PredLstm,
+    /// `prediction_ar.ssd`: barge → AR predictor only.
+    PredAr,
+    /// `prediction_wiener.ssd`: barge → Wiener predictor only.
+    PredWiener,
 }
 
 impl Variant {
     /// All variants, in a fixed order.
-    pub const ALL: [Variant; 6] = [
+    pub const ALL: [Variant; 10] = [
         Variant::Oracle,
         Variant::NoiseFree,
         Variant::NoPredictionNoisy,
         Variant::Noisy,
         Variant::NoisyAr,
         Variant::NoisyWiener,
+        Variant::NoisyLstmStream,
+        Variant::PredLstm,
+        Variant::PredAr,
+        Variant::PredWiener,
     ];
     /// The `.ssd` file in `examples/salvage/`.
     pub fn ssd(self) -> &'static str {
@@ -52,6 +64,10 @@ impl Variant {
             Variant::Noisy => "SystemStructure.ssd",
             Variant::NoisyAr => "predictor_ar.ssd",
             Variant::NoisyWiener => "predictor_wiener.ssd",
+            Variant::NoisyLstmStream => "predictor_lstm_stream.ssd",
+            Variant::PredLstm => "prediction_lstm.ssd",
+            Variant::PredAr => "prediction_ar.ssd",
+            Variant::PredWiener => "prediction_wiener.ssd",
         }
     }
     /// Short name (file stem of the packed `.ssp`).
@@ -63,21 +79,43 @@ impl Variant {
             Variant::Noisy => "lstm_noisy",
             Variant::NoisyAr => "ar_noisy",
             Variant::NoisyWiener => "wiener_noisy",
+            Variant::NoisyLstmStream => "lstm_stream_noisy",
+            Variant::PredLstm => "pred_lstm",
+            Variant::PredAr => "pred_ar",
+            Variant::PredWiener => "pred_wiener",
         }
     }
     /// Does the system have a `predictor` instance?
     pub fn has_predictor(self) -> bool {
-        matches!(
-            self,
-            Variant::NoiseFree | Variant::Noisy | Variant::NoisyAr | Variant::NoisyWiener
-        )
+        !matches!(self, Variant::Oracle | Variant::NoPredictionNoisy)
     }
     /// Does the system have a `sensor` instance?
     pub fn has_sensor(self) -> bool {
         matches!(
             self,
-            Variant::NoPredictionNoisy | Variant::Noisy | Variant::NoisyAr | Variant::NoisyWiener
+            Variant::NoPredictionNoisy
+                | Variant::Noisy
+                | Variant::NoisyAr
+                | Variant::NoisyWiener
+                | Variant::NoisyLstmStream
         )
+    }
+    /// A prediction-only system (no cylinders, slings or wreck)?
+    pub fn prediction_only(self) -> bool {
+        matches!(
+            self,
+            Variant::PredLstm | Variant::PredAr | Variant::PredWiener
+        )
+    }
+    /// The predictor's name, if the system has one.
+    pub fn predictor(self) -> Option<&'static str> {
+        match self {
+            Variant::NoiseFree | Variant::Noisy | Variant::PredLstm => Some("LSTM"),
+            Variant::NoisyAr | Variant::PredAr => Some("AR"),
+            Variant::NoisyWiener | Variant::PredWiener => Some("Wiener"),
+            Variant::NoisyLstmStream => Some("LSTM (streaming)"),
+            Variant::Oracle | Variant::NoPredictionNoisy => None,
+        }
     }
 }
 
@@ -206,6 +244,12 @@ pub struct Plan {
     pub kalman_horizons_s: Vec<f64>,
     /// Sensor `estimator` values to compare (the first is the paper's Eq. 21 filter).
     pub estimators: Vec<i32>,
+    /// Horizons of the prediction-only runs (Figs. 9 and 11) [s].
+    pub prediction_horizons_s: Vec<f64>,
+    /// Wiener history windows of the prediction-only runs (the Fig. 9 input-size analogue) [s].
+    pub wiener_windows_s: Vec<f64>,
+    /// Beyond the paper: sensor noise scale factors (× the sensor FMU's default noise).
+    pub noise_scales: Vec<f64>,
     /// All nine sea states × these seeds (empty = the test sea only).
     pub seas_seeds: Vec<i64>,
 }
@@ -218,11 +262,62 @@ impl Plan {
             leads_s: (-20..=20).map(|i| i as f64 / 10.0).collect(),
             horizons_s: (1..=10).map(|i| i as f64 / 2.0).collect(),
             swap_horizons_s: vec![1.0, 2.0, 3.0, 4.0, 5.0],
-            kalman_horizons_s: vec![0.3, 0.6, 0.9, 1.2, 1.5, 2.0],
+            kalman_horizons_s: vec![0.1, 0.2, 0.3, 0.4, 0.6, 0.9, 1.2],
             estimators: vec![0, 1],
+            prediction_horizons_s: (1..=10).map(|i| i as f64 / 2.0).collect(),
+            wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
+            noise_scales: vec![0.0, 0.5, 1.0, 2.0],
             seas_seeds: Vec::new(),
         }
     }
+}
+
+/// Default sensor noise of the sensor FMU (`noise_heave` [m], `noise_pitch` [rad]): 0.2 × the
+/// test sea's heave / pitch STD (its modelDescription; the noise-scale cases multiply these).
+pub const SENSOR_NOISE: (f64, f64) = (0.063, 0.00239);
+
+/// Beyond the paper, second phase: the noise-scale cases, run with the Kalman estimator and the
+/// predictor / horizon that gave the smallest wreck heave STD among the `estimator` cases of the
+/// first phase ([`best_kalman`]).
+pub fn beyond_cases(plan: &Plan, var: Variant, horizon_s: f64) -> Vec<CaseSpec> {
+    let d = &plan.durations;
+    plan.noise_scales
+        .iter()
+        .map(|&k| {
+            let mut c = CaseSpec::new(
+                format!("beyond_noise_{}", fmt_x(k)),
+                "beyond",
+                format!(
+                    "Kalman + {} {horizon_s} s, noise × {k}",
+                    var.predictor().unwrap_or("no predictor")
+                ),
+                var,
+                Mode::Sahc,
+                d,
+                false,
+            )
+            .set("sensor.estimator", 1)
+            .set("sensor.noise_heave", SENSOR_NOISE.0 * k)
+            .set("sensor.noise_pitch", SENSOR_NOISE.1 * k)
+            .at(k);
+            if var.has_predictor() {
+                c = c.set("predictor.horizon", horizon_s);
+            }
+            c
+        })
+        .collect()
+}
+
+/// The best Kalman-estimator case (smallest wreck heave STD among the `estimator` group, with
+/// or without a predictor): its variant and horizon (0 without a predictor).
+pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f64)> {
+    results
+        .iter()
+        .filter(|r| r.spec.group == "estimator")
+        .filter_map(|r| Some((r, r.metrics.as_ref()?.wreck_heave_std_m)))
+        .filter(|(_, s)| s.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(r, _)| (r.spec.variant, r.spec.x.unwrap_or(0.0)))
 }
 
 fn fmt_x(x: f64) -> String {
@@ -280,22 +375,6 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             .at(h),
         );
     }
-    // Fig. 11: rolling predictions of the LSTM at 0.5, 2 and 5 s (no noise; sweep length)
-    for h in [0.5, 2.0, 5.0] {
-        v.push(
-            CaseSpec::new(
-                format!("fig11_lstm_{}", fmt_x(h)),
-                "fig11",
-                format!("LSTM {h} s ahead (clean input)"),
-                Variant::NoiseFree,
-                Mode::Sahc,
-                d,
-                false,
-            )
-            .set("predictor.horizon", h)
-            .at(h),
-        );
-    }
     // Fig. 15: noise + Eq. 21 filter
     v.push(CaseSpec::new(
         "fig15_sahc",
@@ -322,7 +401,11 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
         );
     }
     // swap: the same noisy 3 s case with the AR / Wiener predictor, by the system file alone
-    for (var, name) in [(Variant::NoisyAr, "AR"), (Variant::NoisyWiener, "Wiener")] {
+    for (var, name) in [
+        (Variant::NoisyAr, "AR"),
+        (Variant::NoisyWiener, "Wiener"),
+        (Variant::NoisyLstmStream, "streaming LSTM"),
+    ] {
         v.push(
             CaseSpec::new(
                 format!("swap_{}_{}", var.key(), fmt_x(3.0)),
@@ -389,18 +472,59 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             )
             .set("sensor.estimator", e),
         );
-        for &h in &plan.horizons_s {
+        for var in [Variant::Noisy, Variant::NoisyAr, Variant::NoisyWiener] {
+            for &h in &plan.kalman_horizons_s {
+                v.push(
+                    CaseSpec::new(
+                        format!("estimator{e}_{}_{}", var.key(), fmt_x(h)),
+                        "estimator",
+                        format!("{} {h} s, estimator {e}", var.key()),
+                        var,
+                        Mode::Sahc,
+                        d,
+                        false,
+                    )
+                    .set("sensor.estimator", e)
+                    .set("predictor.horizon", h)
+                    .at(h),
+                );
+            }
+        }
+    }
+    // Figs. 9 and 11: prediction only, clean input, the headline length (the paper's 2000 s test set)
+    for var in [Variant::PredLstm, Variant::PredAr, Variant::PredWiener] {
+        for &h in &plan.prediction_horizons_s {
             v.push(
                 CaseSpec::new(
-                    format!("estimator{e}_lstm_{}", fmt_x(h)),
-                    "estimator",
-                    format!("LSTM {h} s, estimator {e}"),
-                    Variant::Noisy,
+                    format!("fig9_{}_{}", var.key(), fmt_x(h)),
+                    "fig9",
+                    format!(
+                        "{} {h} s ahead (clean input)",
+                        var.predictor().unwrap_or("?")
+                    ),
+                    var,
                     Mode::Sahc,
                     d,
-                    false,
+                    true,
                 )
-                .set("sensor.estimator", e)
+                .set("predictor.horizon", h)
+                .at(h),
+            );
+        }
+    }
+    for &w in &plan.wiener_windows_s {
+        for &h in &plan.prediction_horizons_s {
+            v.push(
+                CaseSpec::new(
+                    format!("fig9w_{}_{}", fmt_x(w), fmt_x(h)),
+                    "fig9_window",
+                    format!("Wiener, window {w} s, {h} s ahead"),
+                    Variant::PredWiener,
+                    Mode::Sahc,
+                    d,
+                    true,
+                )
+                .set("predictor.window", w)
                 .set("predictor.horizon", h)
                 .at(h),
             );
@@ -447,7 +571,7 @@ mod tests {
     fn names_are_unique_and_file_safe() {
         let mut p = Plan::default_with(Durations {
             headline_s: 2000.0,
-            sweep_s: 600.0,
+            sweep_s: 300.0,
             warmup_s: 50.0,
         });
         p.seas_seeds = vec![1, 2];

@@ -101,7 +101,35 @@ fn main() -> Result<()> {
         list.iter().map(|c| c.stop_s).sum::<f64>(),
         cli.out.display()
     );
-    let results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);
+    let mut results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);
+    // beyond the paper, second phase: the noise-level cases with the best Kalman configuration
+    let want_beyond = cli.only.as_ref().is_none_or(|p| {
+        p.iter()
+            .any(|x| "beyond".starts_with(x.as_str()) || x.starts_with("beyond"))
+    });
+    if want_beyond {
+        match paper::cases::best_kalman(&results) {
+            Some((var, h)) => {
+                let extra = paper::cases::beyond_cases(&plan, var, h);
+                eprintln!(
+                    "paper: beyond the paper: {} noise-level cases with Kalman + {} {h} s",
+                    extra.len(),
+                    var.key()
+                );
+                let o2 = runner::write_sweep_named(
+                    &cli.out,
+                    "sweep_beyond.toml",
+                    &systems,
+                    &extra,
+                    cli.step,
+                )?;
+                results.extend(runner::run_all(&extra, &systems, &o2, threads, cli.quiet));
+            }
+            None => {
+                eprintln!("paper: beyond the paper skipped: no Kalman estimator case succeeded")
+            }
+        }
+    }
     let wall = t0.elapsed().as_secs_f64();
     paper::report::write_all(&cli.out, &plan, &results, &systems, wall, threads)?;
     let failed = results.iter().filter(|r| r.error.is_some()).count();

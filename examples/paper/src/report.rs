@@ -44,10 +44,13 @@ pub struct PredictionError {
     pub horizon_s: f64,
     pub heave_nrmse: f64,
     pub pitch_nrmse: f64,
+    /// RMSE [m] and [deg] (the paper's Fig. 9 axis).
+    pub heave_rmse_m: f64,
+    pub pitch_rmse_deg: f64,
 }
 
-/// nRMSE of `pred(t)` against `truth(t + horizon)` after the warm-up.
-fn nrmse(r: &CaseResult, pred: &str, truth: &str, horizon_s: f64) -> Option<f64> {
+/// (nRMSE, RMSE) of `pred(t)` against `truth(t + horizon)` after the warm-up.
+fn nrmse(r: &CaseResult, pred: &str, truth: &str, horizon_s: f64) -> Option<(f64, f64)> {
     let p = r.series.get(pred)?;
     let z = r.series.get(truth)?;
     let k = (horizon_s / SERIES_DT).round() as usize;
@@ -57,31 +60,88 @@ fn nrmse(r: &CaseResult, pred: &str, truth: &str, horizon_s: f64) -> Option<f64>
         return None;
     }
     let err: Vec<f64> = (i0..n - k).map(|i| p[i] - z[i + k]).collect();
-    Some(rms(&err) / std(&z[i0..n]))
+    Some((rms(&err) / std(&z[i0..n]), rms(&err)))
 }
 
 fn prediction_error(r: &CaseResult) -> Option<PredictionError> {
     let h = r.spec.x?;
-    if !r.spec.variant.has_predictor() {
+    if !r.spec.variant.has_predictor() || r.spec.group == "beyond" {
         return None;
     }
     Some(PredictionError {
         case: r.spec.name.clone(),
-        predictor: predictor_name(r.spec.variant).to_string(),
+        predictor: predictor_name(&r.spec),
         horizon_s: h,
-        heave_nrmse: nrmse(r, "predictor.heave_pred", "barge.heave", h)?,
-        pitch_nrmse: nrmse(r, "predictor.pitch_pred", "barge.pitch", h)?,
+        heave_nrmse: nrmse(r, "predictor.heave_pred", "barge.heave", h)?.0,
+        pitch_nrmse: nrmse(r, "predictor.pitch_pred", "barge.pitch", h)?.0,
+        heave_rmse_m: nrmse(r, "predictor.heave_pred", "barge.heave", h)?.1,
+        pitch_rmse_deg: nrmse(r, "predictor.pitch_pred", "barge.pitch", h)?
+            .1
+            .to_degrees(),
     })
 }
 
-fn predictor_name(v: Variant) -> &'static str {
-    match v {
-        Variant::NoiseFree => "LSTM (clean input)",
-        Variant::Noisy => "LSTM (filtered input)",
-        Variant::NoisyAr => "AR (filtered input)",
-        Variant::NoisyWiener => "Wiener (filtered input)",
-        _ => "-",
-    }
+/// The predictor and its input, as a series name of the prediction-error table.
+fn predictor_name(s: &CaseSpec) -> String {
+    let p = s.variant.predictor().unwrap_or("-");
+    let window = s
+        .sets
+        .iter()
+        .find(|(k, _)| k == "predictor.window")
+        .map(|(_, v)| format!(", window {v} s"))
+        .unwrap_or_default();
+    let input = if s.variant.prediction_only() || s.variant == Variant::NoiseFree {
+        "clean input"
+    } else if s
+        .sets
+        .iter()
+        .any(|(k, v)| k == "sensor.estimator" && v == "1")
+    {
+        "noisy, Kalman"
+    } else {
+        "noisy, Eq. 21"
+    };
+    let lp = if s.variant.prediction_only() {
+        ""
+    } else {
+        " (closed loop)"
+    };
+    format!("{p}{window}, {input}{lp}")
+}
+
+/// Heave and pitch nRMSE-vs-horizon panels of the selected prediction-error series.
+fn nrmse_panels(
+    perr: &[PredictionError],
+    what: &str,
+    sel: &dyn Fn(&&PredictionError) -> bool,
+) -> Vec<Panel> {
+    let mut names: Vec<&str> = perr
+        .iter()
+        .filter(|p| sel(p))
+        .map(|p| p.predictor.as_str())
+        .collect();
+    names.dedup();
+    let panel = |chan: &str, pick: fn(&PredictionError) -> f64| Panel {
+        title: format!("Prediction nRMSE (RMSE / STD of the true motion), {chan}: {what}"),
+        x_label: "horizon (s)".into(),
+        y_label: "nRMSE".into(),
+        series: names
+            .iter()
+            .map(|n| {
+                Series::marked(
+                    *n,
+                    perr.iter()
+                        .filter(|p| sel(p) && p.predictor == *n)
+                        .map(|p| (p.horizon_s, pick(p)))
+                        .collect(),
+                )
+            })
+            .collect(),
+    };
+    vec![
+        panel("heave", |p| p.heave_nrmse),
+        panel("pitch", |p| p.pitch_nrmse),
+    ]
 }
 
 /// Delay and gain of the sensor's estimate against the true motion.
@@ -694,7 +754,12 @@ pub fn write_all(
         series: vec![],
     };
     let mut hrows = Vec::new();
-    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 4] = [
+    fn kalman(s: &CaseSpec) -> bool {
+        s.sets
+            .iter()
+            .any(|(k, v)| k == "sensor.estimator" && v == "1")
+    }
+    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 7] = [
         (
             "LSTM, Eq. 21 filter",
             "horizon_sweep",
@@ -714,14 +779,28 @@ pub fn write_all(
             |_| true,
         ),
         (
+            "LSTM (streaming), Eq. 21 filter",
+            "horizon_sweep",
+            Some(Variant::NoisyLstmStream),
+            |_| true,
+        ),
+        (
             "LSTM, Kalman estimator",
             "estimator",
             Some(Variant::Noisy),
-            |s| {
-                s.sets
-                    .iter()
-                    .any(|(k, v)| k == "sensor.estimator" && v == "1")
-            },
+            kalman,
+        ),
+        (
+            "AR, Kalman estimator",
+            "estimator",
+            Some(Variant::NoisyAr),
+            kalman,
+        ),
+        (
+            "Wiener, Kalman estimator",
+            "estimator",
+            Some(Variant::NoisyWiener),
+            kalman,
         ),
     ];
     let mut hmin = f64::INFINITY;
@@ -812,6 +891,8 @@ pub fn write_all(
                 "horizon_s",
                 "heave_nrmse",
                 "pitch_nrmse",
+                "heave_rmse_m",
+                "pitch_rmse_deg",
                 "case",
             ],
             &perr
@@ -822,54 +903,63 @@ pub fn write_all(
                         f(p.horizon_s),
                         f(p.heave_nrmse),
                         f(p.pitch_nrmse),
+                        f(p.heave_rmse_m),
+                        f(p.pitch_rmse_deg),
                         p.case.clone(),
                     ]
                 })
                 .collect::<Vec<_>>(),
         )?;
-        let mut a = Panel {
-            title: "Prediction nRMSE vs horizon (RMSE / STD of the true motion): heave".into(),
-            x_label: "horizon (s)".into(),
-            y_label: "nRMSE".into(),
-            series: vec![],
-        };
-        let mut b = Panel {
-            title: "Prediction nRMSE vs horizon: pitch".into(),
-            x_label: "horizon (s)".into(),
-            y_label: "nRMSE".into(),
-            series: vec![],
-        };
-        let mut names: Vec<&str> = perr.iter().map(|p| p.predictor.as_str()).collect();
-        names.dedup();
-        for n in names {
-            a.series.push(Series::marked(
-                n,
-                perr.iter()
-                    .filter(|p| p.predictor == n)
-                    .map(|p| (p.horizon_s, p.heave_nrmse))
-                    .collect(),
-            ));
-            b.series.push(Series::marked(
-                n,
-                perr.iter()
-                    .filter(|p| p.predictor == n)
-                    .map(|p| (p.horizon_s, p.pitch_nrmse))
-                    .collect(),
-            ));
+        let clean =
+            |p: &&PredictionError| p.predictor.contains("clean") && !p.predictor.contains("window");
+        let by_window = |p: &&PredictionError| p.predictor.contains("window");
+        let closed = |p: &&PredictionError| p.predictor.contains("closed loop");
+        let mut figs: Vec<Panel> = Vec::new();
+        for (what, sel) in [
+            (
+                "clean input, prediction-only runs",
+                &clean as &dyn Fn(&&PredictionError) -> bool,
+            ),
+            (
+                "Wiener predictor by history window (the Fig. 9 input-size analogue)",
+                &by_window,
+            ),
+        ] {
+            figs.extend(nrmse_panels(&perr, what, sel));
         }
-        panels(&out.join("fig9_prediction_nrmse.svg"), 1000, 360, &[a, b])?;
+        panels(&out.join("fig9_prediction_nrmse.svg"), 1000, 340, &figs)?;
+        let cl = nrmse_panels(&perr, "inside the closed-loop runs", &closed);
+        if cl.iter().any(|p| !p.series.is_empty()) {
+            panels(
+                &out.join("prediction_nrmse_closed_loop.svg"),
+                1000,
+                340,
+                &cl,
+            )?;
+        }
     }
-    let f11: Vec<&CaseResult> = ["fig11_lstm_p0_5", "fig11_lstm_p2_0", "fig11_lstm_p5_0"]
-        .iter()
-        .filter_map(|n| idx.get(n))
-        .filter(|r| r.metrics.is_some())
-        .collect();
+    // Fig. 11 from the prediction-only LSTM runs; the Wiener runs stand in when the LSTM failed
+    let fig11_of = |key: &str| -> Vec<&CaseResult> {
+        ["p0_5", "p2_0", "p5_0"]
+            .iter()
+            .filter_map(|h| idx.get(&format!("fig9_{key}_{h}")))
+            .filter(|r| r.metrics.is_some())
+            .collect()
+    };
+    let mut f11 = fig11_of(Variant::PredLstm.key());
+    if f11.is_empty() {
+        f11 = fig11_of(Variant::PredWiener.key());
+    }
+    let f11_name = f11
+        .first()
+        .and_then(|r| r.spec.variant.predictor())
+        .unwrap_or("LSTM");
     if let Some(r0) = f11.first() {
         let (a, b) = (r0.spec.warmup_s + 50.0, r0.spec.warmup_s + 150.0);
-        let mut ph = Panel { title: "Fig. 11: rolling LSTM predictions of the barge heave (test sea), plotted at the predicted time".into(), x_label: "t (s)".into(), y_label: "heave (m)".into(), series: vec![Series::line("true", window(r0, "barge.heave", a, b, 1.0))] };
+        let mut ph = Panel { title: format!("Fig. 11: rolling {f11_name} predictions of the barge heave (test sea), plotted at the predicted time"), x_label: "t (s)".into(), y_label: "heave (m)".into(), series: vec![Series::line("true", window(r0, "barge.heave", a, b, 1.0))] };
         let deg = 180.0 / std::f64::consts::PI;
         let mut pp = Panel {
-            title: "Fig. 11: rolling LSTM predictions of the barge pitch".into(),
+            title: format!("Fig. 11: rolling {f11_name} predictions of the barge pitch"),
             x_label: "t (s)".into(),
             y_label: "pitch (deg)".into(),
             series: vec![Series::line("true", window(r0, "barge.pitch", a, b, deg))],
@@ -964,6 +1054,40 @@ pub fn write_all(
             .map(|r| metric_row(r, none_for(&idx, results, r)))
             .collect();
         write_csv(&out.join("seas.csv"), &METRIC_HEADER, &rows)?;
+    }
+
+    // beyond the paper: noise level
+    let bn = sweep(results, "beyond", None, |_| true);
+    if !bn.is_empty() {
+        write_csv(
+            &out.join("beyond_noise.csv"),
+            &METRIC_HEADER,
+            &results
+                .iter()
+                .filter(|r| r.spec.group == "beyond")
+                .map(|r| metric_row(r, none))
+                .collect::<Vec<_>>(),
+        )?;
+        let mk = |pick: fn(&CaseMetrics, &CaseMetrics) -> f64| -> Vec<(f64, f64)> {
+            match none {
+                Some(n) => bn.iter().map(|(x, m)| (*x, pick(m, n))).collect(),
+                None => Vec::new(),
+            }
+        };
+        let ph = Panel {
+            title: "Beyond the paper: wreck motion change vs sensor noise level (Kalman + best predictor)".into(),
+            x_label: "noise × default (0.2 × motion STD per sample)".into(),
+            y_label: "change vs none (%)".into(),
+            series: vec![
+                Series::marked("heave", mk(|m, n| reduction_pct(m.wreck_heave_std_m, n.wreck_heave_std_m))),
+                Series::marked("pitch", mk(|m, n| reduction_pct(m.wreck_pitch_std_rad, n.wreck_pitch_std_rad))),
+                Series::reference(
+                    "paper, noise × 1 (heave)",
+                    vec![(1.0, pv::NOISY_PRED_3_HEAVE_PCT), (1.0, pv::NOISY_PRED_3_HEAVE_PCT + 0.5)],
+                ),
+            ],
+        };
+        panels(&out.join("beyond_noise.svg"), 900, 380, &[ph])?;
     }
 
     // comparisons with the paper
@@ -1167,38 +1291,37 @@ pub fn write_all(
         md,
         "## Beyond the paper: how far the wreck motion can be pushed with noise\n"
     );
-    let kal_best = best_h.get("LSTM, Kalman estimator");
-    let lp_best = best_h.get("LSTM, Eq. 21 filter");
-    match (kal_best, lp_best, none) {
-        (Some((hk, sk)), Some((hl, sl)), Some(n)) => {
-            let oracle_best = f12
+    beyond_section(&mut md, &idx, results, &best_h, &f12, &perr);
+    let _ = writeln!(md, "## Predictions (Figs. 9 and 11: `fig9_prediction_nrmse.svg/.csv`, `fig11_rolling_predictions.svg/.csv`)\n");
+    let _ = writeln!(md, "nRMSE = RMSE(prediction(t) − truth(t + horizon)) / STD(truth), after the warm-up, from the predictor FMUs' outputs in the master runs (noisy rows include the filter's error: they are measured against the clean motion). The paper's Fig. 9 varies the LSTM input length (10–30 s); that needs one network trained per input length, which the predictor crates do not ship, so the input-size comparison is made with the Wiener predictor's `window` parameter (10–30 s), set by the scenario (`fig9w_*`); the LSTM, AR and Wiener rows with clean input come from the prediction-only systems `prediction_{{lstm,ar,wiener}}.ssd` (barge → predictor, 0.1 s step, the headline length). Fig. 11 (`fig11_rolling_predictions`) shows the LSTM at 0.5, 2 and 5 s (the Wiener predictor if the LSTM failed).\n");
+    let _ = writeln!(
+        md,
+        "| predictor | horizon (s) | heave nRMSE | pitch nRMSE | heave RMSE (m) | pitch RMSE (deg) |\n|---|---|---|---|---|---|"
+    );
+    for p in &perr {
+        let whole =
+            (p.horizon_s - p.horizon_s.round()).abs() < 1e-9 || (p.horizon_s - 0.5).abs() < 1e-9;
+        let shown = if p.predictor.contains("window") {
+            [1.0, 3.0, 5.0]
                 .iter()
-                .map(|(_, m)| m.wreck_heave_std_m)
-                .fold(f64::INFINITY, f64::min);
-            let _ = writeln!(md, "- Kalman wave-model estimator (`sensor.estimator = 1`) + LSTM at its best horizon {hk:.1} s: wreck heave STD {sk:.4} m ({} vs none), against {sl:.4} m ({}) for the Eq. 21 filter at {hl:.1} s.", pct(reduction_pct(*sk, n.wreck_heave_std_m)), pct(reduction_pct(*sl, n.wreck_heave_std_m)));
-            let _ = writeln!(md, "- Bound without noise: the best oracle lead gives {:.4} m ({}); the gap to it is what the estimate's delay, gain error and residual noise cost.", oracle_best, pct(reduction_pct(oracle_best, n.wreck_heave_std_m)));
-        }
-        _ => {
+                .any(|h| (p.horizon_s - h).abs() < 1e-9)
+        } else {
+            p.predictor.contains("closed loop") || whole
+        };
+        if shown {
             let _ = writeln!(
                 md,
-                "- Not available in this run (the Kalman/LSTM cases or the reference failed)."
+                "| {} | {:.1} | {:.3} | {:.3} | {:.4} | {:.4} |",
+                p.predictor,
+                p.horizon_s,
+                p.heave_nrmse,
+                p.pitch_nrmse,
+                p.heave_rmse_m,
+                p.pitch_rmse_deg
             );
         }
     }
-    let _ = writeln!(md, "- What limits it: (1) the estimator's phase lag and amplitude error at the wave frequencies (table above); (2) the predictor was trained on clean inputs, so it does not undo the estimator's gain loss (the notes' B6 remedy — train on filtered inputs against clean targets — needs the predictor team's retrained weights/coefficients, not available in this run); (3) the prediction error grows with the horizon (Fig. 9 table below), so a longer horizon to cancel the delay costs accuracy; (4) valve and stroke saturation of the end lifters (tables).\n");
-    let _ = writeln!(md, "## Predictions (Figs. 9 and 11: `fig9_prediction_nrmse.svg/.csv`, `fig11_rolling_predictions.svg/.csv`)\n");
-    let _ = writeln!(md, "nRMSE = RMSE(prediction(t) − truth(t + horizon)) / STD(truth), after the warm-up, from the predictor FMUs' outputs in the master runs (noisy rows include the filter's error: they are measured against the clean motion). The paper's Fig. 9 varies the LSTM input length (10–30 s); that needs networks retrained per input length, which the predictor team does not provide, so only the shipped input length is shown.\n");
-    let _ = writeln!(
-        md,
-        "| predictor | horizon (s) | heave nRMSE | pitch nRMSE |\n|---|---|---|---|"
-    );
-    for p in &perr {
-        let _ = writeln!(
-            md,
-            "| {} | {:.1} | {:.3} | {:.3} |",
-            p.predictor, p.horizon_s, p.heave_nrmse, p.pitch_nrmse
-        );
-    }
+    let _ = writeln!(md, "\n(clean rows at 0.5 s and whole seconds, window rows at 1, 3, 5 s; every row in `fig9_prediction_nrmse.csv`)");
     let _ = writeln!(md);
     if !seas.is_empty() {
         let _ = writeln!(md, "## All nine sea states (`seas.csv`)\n");
@@ -1214,7 +1337,7 @@ pub fn write_all(
     let _ = writeln!(md, "## All cases\n");
     let all: Vec<&str> = results
         .iter()
-        .filter(|r| r.spec.group != "seas")
+        .filter(|r| r.spec.group != "seas" && !r.spec.variant.prediction_only())
         .map(|r| r.spec.name.as_str())
         .collect();
     std_table(&mut md, &idx, results, &all);
@@ -1262,6 +1385,107 @@ pub fn write_all(
     let j = serde_json::to_vec_pretty(&summary)?;
     std::fs::write(out.join("summary.json"), j).context("writing summary.json")?;
     Ok(())
+}
+
+/// The "beyond the paper" section: every noisy configuration at its best, the noise-level
+/// cases (second phase) and what limits the reduction.
+fn beyond_section(
+    md: &mut String,
+    idx: &Index,
+    results: &[CaseResult],
+    best_h: &BTreeMap<String, (f64, f64)>,
+    f12: &[(f64, CaseMetrics)],
+    perr: &[PredictionError],
+) {
+    let _ = writeln!(
+        md,
+        "## Beyond the paper: how far the wreck motion can be pushed with noise\n"
+    );
+    let Some(none) = idx.m("fig13_none") else {
+        let _ = writeln!(
+            md,
+            "- Not available: the reference case `fig13_none` failed.\n"
+        );
+        return;
+    };
+    let ch = |s: f64| pct(reduction_pct(s, none.wreck_heave_std_m));
+    let _ = writeln!(md, "Same sea, same noise (the sensor FMU's default: 0.2 × the motion STD per 0.1 s sample), every estimator / predictor combination at its best horizon (heave STD; sweep length). The paper reaches {:.2} % with Eq. 21 + LSTM 3 s.\n", pv::NOISY_PRED_3_HEAVE_PCT);
+    let _ = writeln!(md, "| estimator + predictor | best horizon (s) | wreck heave STD (m) | vs none |\n|---|---|---|---|");
+    for n in ["fig15_sahc", "estimator1_sahc"] {
+        if let Some(m) = idx.m(n) {
+            let lab = if n == "fig15_sahc" {
+                "Eq. 21 filter, no prediction (2000 s)"
+            } else {
+                "Kalman, no prediction"
+            };
+            let _ = writeln!(
+                md,
+                "| {lab} | – | {:.4} | {} |",
+                m.wreck_heave_std_m,
+                ch(m.wreck_heave_std_m)
+            );
+        }
+    }
+    for (k, (h, s)) in best_h {
+        let _ = writeln!(md, "| {k} | {h:.1} | {s:.4} | {} |", ch(*s));
+    }
+    let best = best_h
+        .iter()
+        .map(|(k, (h, s))| (k.clone(), *h, *s))
+        .chain(idx.m("estimator1_sahc").map(|m| {
+            (
+                "Kalman, no prediction".to_string(),
+                0.0,
+                m.wreck_heave_std_m,
+            )
+        }))
+        .filter(|x| x.2.is_finite())
+        .min_by(|a, b| a.2.total_cmp(&b.2));
+    let _ = writeln!(md);
+    if let Some((k, h, s)) = &best {
+        let _ = writeln!(md, "**Best with noise: {k} at {h:.1} s, wreck heave STD {s:.4} m, {} against no compensation** (paper: {:.2} %).\n", ch(*s), pv::NOISY_PRED_3_HEAVE_PCT);
+    }
+    let beyond: Vec<&CaseResult> = results
+        .iter()
+        .filter(|r| r.spec.group == "beyond" && r.metrics.is_some())
+        .collect();
+    if !beyond.is_empty() {
+        let _ = writeln!(md, "Noise level (second phase, `beyond_noise.csv`, `beyond_noise.svg`): the best Kalman configuration of the table above, `{}`, with the sensor noise scaled:\n", beyond[0].spec.label.split(", noise").next().unwrap_or(""));
+        let _ = writeln!(md, "| noise × | wreck heave STD (m) | heave vs none | pitch vs none | tension STD max (kN) | valve sat. |\n|---|---|---|---|---|---|");
+        for r in &beyond {
+            if let Some(m) = &r.metrics {
+                let _ = writeln!(
+                    md,
+                    "| {:.1} | {:.4} | {} | {} | {:.0} | {:.2} % |",
+                    r.spec.x.unwrap_or(f64::NAN),
+                    m.wreck_heave_std_m,
+                    ch(m.wreck_heave_std_m),
+                    pct(reduction_pct(
+                        m.wreck_pitch_std_rad,
+                        none.wreck_pitch_std_rad
+                    )),
+                    m.tension_std_max_n / 1e3,
+                    100.0 * m.valve_saturated_frac
+                );
+            }
+        }
+        let _ = writeln!(md);
+    }
+    let oracle_best = f12
+        .iter()
+        .map(|(_, m)| m.wreck_heave_std_m)
+        .fold(f64::INFINITY, f64::min);
+    if oracle_best.is_finite() {
+        let _ = writeln!(md, "- Bound without noise and with perfect prediction: the best oracle lead (Fig. 12) gives {oracle_best:.4} m ({}).", ch(oracle_best));
+    }
+    let cl: Vec<&PredictionError> = perr
+        .iter()
+        .filter(|p| p.predictor.contains("closed loop") && p.predictor.contains("Kalman"))
+        .collect();
+    if let Some(p) = cl.iter().min_by(|a, b| a.horizon_s.total_cmp(&b.horizon_s)) {
+        let _ = writeln!(md, "- The predictors amplify the estimator's residual noise: with Kalman input, {} at {:.1} s has nRMSE {:.2} against the true motion (clean input: the `clean input` rows of the Fig. 9 table), growing with the horizon (closed-loop rows there).", p.predictor, p.horizon_s, p.heave_nrmse);
+    }
+    let _ = writeln!(md, "- What limits it, from these runs: (1) **noise**: the reduction falls steadily with the noise level (table above; at noise × 0 the same configuration reaches the noise-free figure); (2) **the estimator's lag / gain**: Eq. 21 delays the motion ≈ 2.2 s and cuts it to ≈ 0.7 (Fig. 14 table), so its predictor must look ≈ 2.8 s ahead, where prediction errors are large; the Kalman wave-model observer has almost no lag and unit gain but passes more noise; (3) **noise amplification by the predictor**: the AR and Wiener predictors were fitted to clean motion, so their long-horizon weights amplify residual noise (nRMSE > 1 with Eq. 21 input at 3 s), which is why they only help at short horizons after the Kalman estimator; a predictor fitted to noisy, filtered inputs against clean targets (`lstm_train train --noisy`) is the remedy; (4) saturation: valve / stroke saturation (tables) when the reference is noisy.\n");
 }
 
 #[cfg(test)]

@@ -80,6 +80,17 @@ pub fn write_sweep(
     cases: &[CaseSpec],
     step_s: Option<f64>,
 ) -> Result<BTreeMap<String, RunOptions>> {
+    write_sweep_named(out_dir, "sweep.toml", systems, cases, step_s)
+}
+
+/// As [`write_sweep`], into `<out>/<file>`.
+pub fn write_sweep_named(
+    out_dir: &Path,
+    file: &str,
+    systems: &Systems,
+    cases: &[CaseSpec],
+    step_s: Option<f64>,
+) -> Result<BTreeMap<String, RunOptions>> {
     let mut sf = SweepFile {
         system: None,
         stop: None,
@@ -116,7 +127,7 @@ pub fn write_sweep(
             algorithm: None,
         });
     }
-    let path = out_dir.join("sweep.toml");
+    let path = out_dir.join(file);
     let text = toml_of(&sf)?;
     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
     let back = orchestrator::sweep::read(&path).map_err(|e| anyhow!("{e}"))?;
