@@ -52,13 +52,19 @@ pub mod vr {
 /// Where the motion comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Source {
-    /// JONSWAP synthesis through the RAO table at `rao_path`.
+    /// JONSWAP synthesis through the RAO table read from `rao_path`.
     Synthesis {
         sea: SeaState,
         seed: u64,
         duration_s: f64,
         dt_s: f64,
+        /// Where the table was read from (messages only).
         rao_path: PathBuf,
+        /// The table itself, read when the configuration is resolved and kept in the
+        /// (serialised) state, so that a state restored in another instance or process, whose
+        /// unpack directory differs, rebuilds the record without the original file (issue 7:
+        /// a checkpoint restarted in a fresh unpack directory failed with "rao_file: cannot read").
+        rao: RaoTable,
     },
     /// Replay of the CSV at this path.
     Replay { series_path: PathBuf },
@@ -98,11 +104,10 @@ impl Config {
                 seed,
                 duration_s,
                 dt_s,
-                rao_path,
+                rao,
+                ..
             } => {
-                let rao = RaoTable::from_csv(rao_path)
-                    .map_err(|e| ModelError::Error(format!("rao_file: {e}")))?;
-                let s = generate(sea, &rao, *seed, *duration_s, *dt_s);
+                let s = generate(sea, rao, *seed, *duration_s, *dt_s);
                 if s.is_empty() {
                     return Err(ModelError::Error(format!(
                         "duration/synthesis_step: {duration_s} s / {dt_s} s gives no valid record"
@@ -261,7 +266,10 @@ impl BargeMotion {
                     }
                 }
                 let rao_path = resolve("rao_file", values.string(vr::RAO_FILE), resource_dir)?;
+                let rao = RaoTable::from_csv(&rao_path)
+                    .map_err(|e| ModelError::Error(format!("rao_file: {e}")))?;
                 Source::Synthesis {
+                    rao,
                     sea,
                     seed,
                     duration_s,
@@ -450,7 +458,7 @@ impl Model for BargeMotion {
         let cfg = Self::read_config(values, self.resource_dir.as_deref())?;
         self.record = Some(Arc::new(cfg.build()?));
         let msg = match &cfg.source {
-            Source::Synthesis { sea, seed, duration_s, dt_s, rao_path } => format!(
+            Source::Synthesis { sea, seed, duration_s, dt_s, rao_path, .. } => format!(
                 "JONSWAP Hs {} m, Tp {} s, gamma {}, seed {seed}, {duration_s} s at {dt_s} s (periodic), RAO {}",
                 sea.hs_m,
                 sea.tp_s,

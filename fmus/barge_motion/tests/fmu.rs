@@ -195,6 +195,38 @@ fn serialised_state_rebuilds_bit_identically() {
     );
 }
 
+/// Issue 7 (determinism after checkpoint-and-restart): a state serialised by an instance whose
+/// resources directory is gone afterwards (the master's first run removed its unpack directory)
+/// is restored in another instance and rebuilds the record bit-identically: the RAO table
+/// travels in the state instead of being re-read from the first instance's path.
+#[test]
+fn issue7_state_restores_after_the_resources_directory_is_gone() {
+    let d = tmpdir("issue7_resources");
+    std::fs::copy(res().join("barge_rao.csv"), d.join("barge_rao.csv")).unwrap();
+    let md = BargeMotion::description();
+    let mut v = Values::from_description(&md);
+    let ctx = InstantiateContext {
+        instance_name: "barge",
+        resource_dir: Some(&d),
+    };
+    let mut m = BargeMotion::instantiate(&ctx, &mut v, &mut NoLog).unwrap();
+    v.set_integer(vr::PRESET, 9);
+    m.exit_initialization(&mut v, 0.0, &mut NoLog).unwrap();
+    run(&mut m, &mut v, 0.0, 0.005, 100).unwrap();
+    let bytes = postcard::to_allocvec(&m).unwrap();
+    std::fs::remove_dir_all(&d).unwrap();
+    let mut m2: BargeMotion = postcard::from_bytes(&bytes).unwrap();
+    let mut v2 = v.clone();
+    let a = run(&mut m, &mut v, 0.5, 0.005, 400).unwrap();
+    let b = run(&mut m2, &mut v2, 0.5, 0.005, 400)
+        .expect("restored state must not need the removed resources directory");
+    assert!(a
+        .iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .all(|(x, y)| x.to_bits() == y.to_bits()));
+}
+
 #[test]
 fn replay_round_trip_and_end_of_file() {
     let d = tmpdir("replay");
