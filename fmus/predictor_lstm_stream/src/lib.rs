@@ -1,0 +1,337 @@
+//! `predictor_lstm_stream`: a streaming LSTM predictor of barge heave and pitch.
+//!
+//! Same contract as every `predictor_*` FMU (`predictor_common`, `fmus/PREDICTORS.md`), but the
+//! LSTM state (h, c) is carried from sample to sample: each sample costs one LSTM step (Eq. 20)
+//! plus a small head that emits the whole 5 s trajectory (m = 50 points at 0.1 s), instead of
+//! the windowed network's n = 250 steps from h = c = 0 per prediction. Network, tensors and
+//! file format: [`net`]. Training: `cargo run -p lstm_train --release -- train-stream`
+//! (seq-to-seq on long sequences, truncated BPTT, loss at every step; `fmus/lstm_train/src/stream.rs`).
+//!
+//! The output at `horizon` interpolates linearly between the two trajectory points bracketing
+//! it (point 0 = the current sample). `ready` becomes true after `warmup` samples (metadata of
+//! the weights file, 25 s by default, like the windowed network's window); before that the
+//! state is already being updated but the outputs pass the input through. (h, c) are part of
+//! the FMU state (get/set/serialise).
+#![deny(unsafe_code)]
+
+pub mod net;
+
+pub use net::{LstmState, StreamNet, WeightsError};
+
+use fmi2_export::{InstantiateContext, ModelError};
+use predictor_common::{Config, Predictor, PredictorFmu};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Weights file inside the FMU's `resources/`.
+pub const WEIGHTS_FILE: &str = "lstm_stream.safetensors";
+
+/// Linear interpolation of a trajectory `traj[k]` at (k+1)·dt, with `current` at 0.
+pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
+    if horizon_s <= 0.0 || traj.is_empty() {
+        return current;
+    }
+    let x = (horizon_s / dt_s).min(traj.len() as f64);
+    let k = (x.ceil().max(1.0) as usize).min(traj.len()); // 1-based index of the upper point
+    let hi = traj.get(k - 1).copied().unwrap_or(current);
+    let lo = if k >= 2 {
+        traj.get(k - 2).copied().unwrap_or(current)
+    } else {
+        current
+    };
+    let s = x - (k - 1) as f64;
+    lo + s * (hi - lo)
+}
+
+/// The streaming LSTM predictor: shared read-only weights plus the carried state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LstmStream {
+    /// Read-only weights, shared between FMU state copies.
+    pub net: Arc<StreamNet>,
+    /// LSTM state after the last sample.
+    pub state: LstmState,
+}
+
+impl LstmStream {
+    /// Load from a weights file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
+        let net = StreamNet::from_file(path).map_err(|e| ModelError::Error(e.to_string()))?;
+        Ok(Self::new(Arc::new(net)))
+    }
+
+    /// A predictor at h = c = 0.
+    pub fn new(net: Arc<StreamNet>) -> Self {
+        let state = LstmState::zeros(net.hidden);
+        LstmStream { net, state }
+    }
+
+    /// Feed one SI sample `[heave_m, pitch_rad]` (one LSTM step).
+    pub fn push(&mut self, s: [f64; 2]) {
+        let x = self.net.normalise(s);
+        self.net.step(x, &mut self.state);
+    }
+
+    /// The current 5 s trajectory: `(heave [m] at dt..m·dt, pitch [rad])`.
+    pub fn trajectory(&self) -> (Vec<f64>, Vec<f64>) {
+        self.net.trajectory(&self.state)
+    }
+}
+
+impl Predictor for LstmStream {
+    const MODEL_IDENTIFIER: &'static str = "predictor_lstm_stream";
+    const DESCRIPTION: &'static str =
+        "Barge heave/pitch predictor: streaming LSTM (state carried, one step per sample, 5 s trajectory head), hand-written f32";
+
+    fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
+        let dir = ctx.resource_dir.ok_or_else(|| {
+            ModelError::Error(format!(
+                "predictor_lstm_stream: no resource directory given; {WEIGHTS_FILE} is needed"
+            ))
+        })?;
+        Self::from_file(&dir.join(WEIGHTS_FILE))
+    }
+
+    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
+            return Err(ModelError::Error(format!(
+                "sample_period: the streaming LSTM was trained at {} s, found {} s",
+                self.net.dt_s, cfg.sample_period_s
+            )));
+        }
+        let max_h = self.net.horizon_steps as f64 * self.net.dt_s;
+        if cfg.horizon_s > max_h + 1e-9 {
+            return Err(ModelError::Error(format!(
+                "horizon: the streaming LSTM predicts at most {max_h} s, found {} s",
+                cfg.horizon_s
+            )));
+        }
+        self.state = LstmState::zeros(self.net.hidden);
+        Ok(())
+    }
+
+    fn history_len(&self) -> usize {
+        self.net.warmup
+    }
+
+    fn on_sample(&mut self, sample: [f64; 2]) {
+        self.push(sample);
+    }
+
+    fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError> {
+        let (th, tp) = self.trajectory();
+        let cur = window.last().copied().unwrap_or([0.0; 2]);
+        Ok([
+            interpolate(cur[0], &th, horizon_s, self.net.dt_s),
+            interpolate(cur[1], &tp, horizon_s, self.net.dt_s),
+        ])
+    }
+}
+
+/// The FMU model type.
+pub type LstmStreamFmu = PredictorFmu<LstmStream>;
+
+#[cfg(test)]
+fmi2_export::conformance_tests!(LstmStreamFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2_export::{Model, NoLog};
+    use predictor_common::vr;
+    use std::path::{Path, PathBuf};
+
+    fn resources() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("resources")
+    }
+
+    fn shipped() -> StreamNet {
+        StreamNet::from_file(&resources().join(WEIGHTS_FILE)).expect("shipped weights")
+    }
+
+    #[test]
+    fn satisfies_the_predictor_contract() {
+        predictor_common::testing::check_contract::<LstmStream>(Some(&resources()), &[]);
+    }
+
+    /// ready = false and pass-through for `warmup` samples, then ready = true with a
+    /// prediction that differs from the input; (h, c) are updated from the first sample.
+    #[test]
+    fn passthrough_until_warmup_then_ready() {
+        let (mut m, mut v) =
+            predictor_common::testing::instantiate::<LstmStream>(Some(&resources()), 3.0, &[])
+                .unwrap();
+        let warm = m.predictor.net.warmup;
+        let mut moved = false;
+        for k in 0..warm + 10 {
+            let t = k as f64 * 0.1;
+            let x = predictor_common::testing::test_motion(t);
+            v.set_real(vr::HEAVE, x[0]);
+            v.set_real(vr::PITCH, x[1]);
+            m.do_step(&mut v, t, 0.1, &mut NoLog).unwrap();
+            let out = [v.real(vr::HEAVE_PRED), v.real(vr::PITCH_PRED)];
+            if k + 1 < warm {
+                assert!(!v.boolean(vr::READY), "sample {k}");
+                assert_eq!(out, x, "pass-through at sample {k}");
+            } else {
+                assert!(v.boolean(vr::READY), "sample {k}");
+                moved |= out != x;
+            }
+            if k == 0 {
+                assert!(m.predictor.state.h.iter().any(|h| *h != 0.0));
+            }
+        }
+        assert!(moved, "predictions once ready");
+    }
+
+    /// The FMU state (including h, c) survives a serialise/deserialise round trip, and the
+    /// copy continues bit-identically.
+    #[test]
+    fn fmu_state_round_trip_keeps_h_and_c() {
+        let (mut m, mut v) =
+            predictor_common::testing::instantiate::<LstmStream>(Some(&resources()), 2.0, &[])
+                .unwrap();
+        for k in 0..40 {
+            let t = k as f64 * 0.1;
+            let x = predictor_common::testing::test_motion(t);
+            v.set_real(vr::HEAVE, x[0]);
+            v.set_real(vr::PITCH, x[1]);
+            m.do_step(&mut v, t, 0.1, &mut NoLog).unwrap();
+        }
+        // postcard: what fmi2-export's fmi2SerializeFMUstate uses.
+        let bytes = postcard::to_stdvec(&m).unwrap();
+        let mut back: LstmStreamFmu = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!(back.predictor.state, m.predictor.state);
+        let mut vb = v.clone();
+        for k in 40..300 {
+            let t = k as f64 * 0.1;
+            let x = predictor_common::testing::test_motion(t);
+            for (mm, vv) in [(&mut m, &mut v), (&mut back, &mut vb)] {
+                vv.set_real(vr::HEAVE, x[0]);
+                vv.set_real(vr::PITCH, x[1]);
+                mm.do_step(vv, t, 0.1, &mut NoLog).unwrap();
+            }
+        }
+        assert_eq!(v, vb);
+    }
+
+    /// On a held-out series (Hs 3 m Tp 12 s, a seed used by no Fig. 4 record) the streaming
+    /// LSTM beats persistence by a wide margin at 3 s.
+    #[test]
+    fn beats_persistence_at_3_s_on_a_held_out_series() {
+        use barge_motion::rao::RaoTable;
+        use barge_motion::sea::SeaState;
+        let sea = SeaState {
+            hs_m: 3.0,
+            tp_s: 12.0,
+            gamma: 3.3,
+        };
+        let s =
+            barge_motion::synth::generate(&sea, &RaoTable::embedded_default(), 4242, 400.0, 0.1);
+        let mut p = LstmStream::new(Arc::new(shipped()));
+        let k = 30; // 3 s
+        let (mut se, mut sp, mut n) = ([0.0; 2], [0.0; 2], 0usize);
+        for t in 0..s.len() - k {
+            p.push([s.heave_m[t], s.pitch_rad[t]]);
+            if t < p.net.warmup {
+                continue;
+            }
+            let (h, q) = p.trajectory();
+            let truth = [s.heave_m[t + k], s.pitch_rad[t + k]];
+            let pred = [h[k - 1], q[k - 1]];
+            let pers = [s.heave_m[t], s.pitch_rad[t]];
+            for c in 0..2 {
+                se[c] += (pred[c] - truth[c]).powi(2);
+                sp[c] += (pers[c] - truth[c]).powi(2);
+            }
+            n += 1;
+        }
+        assert!(n > 2000);
+        for c in 0..2 {
+            let ratio = (se[c] / sp[c]).sqrt();
+            assert!(
+                ratio < 0.5,
+                "channel {c}: RMSE ratio to persistence {ratio}"
+            );
+        }
+    }
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!(
+            "predictor_lstm_stream_test_{}_{name}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn expect_error(dir: &Path, must_contain: &[&str]) {
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resource_dir: Some(dir),
+        };
+        match LstmStream::load(&ctx) {
+            Err(ModelError::Error(m)) => {
+                for s in must_contain {
+                    assert!(m.contains(s), "message {m:?} lacks {s:?}");
+                }
+            }
+            other => panic!("expected ModelError::Error, got {:?}", other.map(|_| ())),
+        }
+    }
+
+    #[test]
+    fn missing_truncated_or_misshapen_weights_are_clear_errors() {
+        expect_error(&tmp("missing"), &[WEIGHTS_FILE]);
+        let d = tmp("truncated");
+        let bytes = std::fs::read(resources().join(WEIGHTS_FILE)).unwrap();
+        std::fs::write(d.join(WEIGHTS_FILE), &bytes[..bytes.len() / 2]).unwrap();
+        expect_error(&d, &[WEIGHTS_FILE, "truncated"]);
+        let net = shipped();
+        let mut t = net.to_tensors();
+        for (name, shape, data) in t.iter_mut() {
+            if name == "fc2.weight" {
+                shape[0] -= 1;
+                data.truncate(shape.iter().product::<usize>());
+            }
+        }
+        let d = tmp("shape");
+        std::fs::write(
+            d.join(WEIGHTS_FILE),
+            net::serialize(&t, &net.metadata()).unwrap(),
+        )
+        .unwrap();
+        let want = format!("[{}, {}]", 2 * net.horizon_steps, net.fc);
+        expect_error(&d, &[WEIGHTS_FILE, "fc2.weight", &want]);
+    }
+
+    #[test]
+    fn weights_round_trip() {
+        let net = shipped();
+        let again = StreamNet::from_bytes(&net.to_bytes().unwrap(), "round-trip").unwrap();
+        assert_eq!(net, again);
+    }
+
+    #[test]
+    fn wrong_sample_period_is_refused() {
+        match predictor_common::testing::instantiate::<LstmStream>(
+            Some(&resources()),
+            1.0,
+            &[(vr::SAMPLE_PERIOD, 0.05)],
+        ) {
+            Err(ModelError::Error(m)) => assert!(m.contains("sample_period"), "{m}"),
+            other => panic!("accepted: {:?}", other.map(|_| ())),
+        }
+    }
+
+    #[test]
+    fn interpolation_brackets() {
+        let t = [1.0, 2.0, 3.0];
+        assert_eq!(interpolate(0.0, &t, 0.0, 0.1), 0.0);
+        assert!((interpolate(0.0, &t, 0.05, 0.1) - 0.5).abs() < 1e-12);
+        assert!((interpolate(0.0, &t, 0.25, 0.1) - 2.5).abs() < 1e-12);
+        assert!((interpolate(0.0, &t, 0.3, 0.1) - 3.0).abs() < 1e-12);
+    }
+}
+
+#[cfg(feature = "export")]
+fmi2_export::export_fmu!(LstmStreamFmu);

@@ -1,0 +1,446 @@
+//! The streaming LSTM's weights (safetensors) and its hand-written f32 step and head.
+//!
+//! Network (per sample t, x_t = [heave_t / s_h, pitch_t / s_p]):
+//!
+//!   (h_t, c_t) = LSTM(x_t, h_{t−1}, c_{t−1})          (paper Eq. 20, gate order i, f, g, o)
+//!   y_t = W2 · ReLU(W1 · h_t + b1) + b2                 (2m values)
+//!
+//! y_t[k−1] ≈ heave(t + k·dt)/s_h and y_t[m + k − 1] ≈ pitch(t + k·dt)/s_p, k = 1..m: the whole
+//! 5 s trajectory at every sample, from one LSTM step. Unlike the windowed network (which
+//! restarts from h = c = 0 on every 25 s window: n = 250 steps per prediction) the state is
+//! carried from sample to sample.
+//!
+//! Tensors (f32, PyTorch/candle-nn names and row-major `[out, in]` layouts):
+//!
+//! | name | shape |
+//! |---|---|
+//! | `lstm.weight_ih_l0` | [4H, 2] |
+//! | `lstm.weight_hh_l0` | [4H, H] |
+//! | `lstm.bias_ih_l0`, `lstm.bias_hh_l0` | [4H] |
+//! | `fc1.weight`, `fc1.bias` | [F, H], [F] |
+//! | `fc2.weight`, `fc2.bias` | [2m, F], [2m] |
+//! | `norm.scale` | [2] (s_h [m], s_p [rad]) |
+//!
+//! Metadata (`__metadata__`, strings): `format` = `predictor_lstm_stream/1`, `hidden` (H), `fc`
+//! (F), `horizon_steps` (m), `warmup` (samples before `ready`), `dt_s`, and free text
+//! `trained_by`, `training`. Arithmetic is f32 throughout (dot products in 8 partial sums).
+
+use safetensors::{Dtype, SafeTensors};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Format tag in the metadata.
+pub const FORMAT: &str = "predictor_lstm_stream/1";
+
+/// A weights-file problem, naming the file and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightsError(pub String);
+
+impl std::fmt::Display for WeightsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for WeightsError {}
+
+/// The streaming network and its metadata (read-only once loaded).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StreamNet {
+    /// LSTM cell size H.
+    pub hidden: usize,
+    /// Width F of the head's hidden layer.
+    pub fc: usize,
+    /// Trajectory length m (points at dt, 2dt, … m·dt).
+    pub horizon_steps: usize,
+    /// Samples to see before the prediction is trusted (`ready`).
+    pub warmup: usize,
+    /// Sample period the network was trained at [s].
+    pub dt_s: f64,
+    /// Input/output divisors: heave [m], pitch [rad].
+    pub scale: [f32; 2],
+    pub trained_by: String,
+    pub training: String,
+    pub w_ih: Vec<f32>,
+    pub w_hh: Vec<f32>,
+    pub b_ih: Vec<f32>,
+    pub b_hh: Vec<f32>,
+    pub fc1_w: Vec<f32>,
+    pub fc1_b: Vec<f32>,
+    pub fc2_w: Vec<f32>,
+    pub fc2_b: Vec<f32>,
+}
+
+/// The recurrent state (h, c) plus scratch; part of the FMU state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LstmState {
+    /// Hidden state h (H values).
+    pub h: Vec<f32>,
+    /// Cell state c (H values).
+    pub c: Vec<f32>,
+    /// Gate pre-activations (4H scratch).
+    gates: Vec<f32>,
+}
+
+impl LstmState {
+    /// h = c = 0 for a network with `hidden` cells.
+    pub fn zeros(hidden: usize) -> Self {
+        LstmState {
+            h: vec![0.0; hidden],
+            c: vec![0.0; hidden],
+            gates: vec![0.0; 4 * hidden],
+        }
+    }
+}
+
+/// (name, shape, data) of one tensor.
+pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
+
+/// Dot product in f32 with 8 partial sums (vectorisable; order fixed, so deterministic).
+#[inline]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let mut acc = [0.0f32; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for ((s, u), v) in acc.iter_mut().zip(x).zip(y) {
+            *s += u * v;
+        }
+    }
+    let mut tail = 0.0f32;
+    for (u, v) in ra.iter().zip(rb) {
+        tail += u * v;
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
+#[inline]
+fn sigmoid(v: f32) -> f32 {
+    1.0 / (1.0 + (-v).exp())
+}
+
+/// `out = W·x + b` (W row-major [out.len(), x.len()]), optionally ReLU.
+fn dense(w: &[f32], b: &[f32], x: &[f32], relu: bool, out: &mut Vec<f32>) {
+    out.clear();
+    let k = x.len().max(1);
+    out.extend(w.chunks_exact(k).zip(b).map(|(row, bv)| {
+        let a = dot(row, x) + bv;
+        if relu {
+            a.max(0.0)
+        } else {
+            a
+        }
+    }));
+}
+
+fn meta_usize(
+    meta: &HashMap<String, String>,
+    key: &str,
+    file: &str,
+) -> Result<usize, WeightsError> {
+    let v = meta
+        .get(key)
+        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?;
+    v.parse().map_err(|_| {
+        WeightsError(format!(
+            "{file}: metadata '{key}': expected an unsigned integer, found {v:?}"
+        ))
+    })
+}
+
+impl StreamNet {
+    /// Read and validate a weights file.
+    pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))?;
+        Self::from_bytes(&bytes, &path.display().to_string())
+    }
+
+    /// Parse and validate; `file` names the source in messages.
+    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
+        let st = SafeTensors::deserialize(bytes).map_err(|e| {
+            WeightsError(format!(
+                "{file}: not a valid safetensors file (truncated?): {e}"
+            ))
+        })?;
+        let (_, md) = SafeTensors::read_metadata(bytes)
+            .map_err(|e| WeightsError(format!("{file}: not a valid safetensors file: {e}")))?;
+        let meta = md.metadata().clone().unwrap_or_default();
+        match meta.get("format") {
+            Some(f) if f == FORMAT => {}
+            other => {
+                return Err(WeightsError(format!(
+                    "{file}: metadata 'format': expected \"{FORMAT}\", found {other:?}"
+                )))
+            }
+        }
+        let hidden = meta_usize(&meta, "hidden", file)?;
+        let fc = meta_usize(&meta, "fc", file)?;
+        let horizon_steps = meta_usize(&meta, "horizon_steps", file)?;
+        let warmup = meta_usize(&meta, "warmup", file)?;
+        let dt_s: f64 = meta
+            .get("dt_s")
+            .and_then(|s| s.parse().ok())
+            .filter(|d: &f64| d.is_finite() && *d > 0.0)
+            .ok_or_else(|| {
+                WeightsError(format!(
+                    "{file}: metadata 'dt_s': expected a positive number"
+                ))
+            })?;
+        if hidden == 0 || fc == 0 || horizon_steps == 0 || warmup == 0 {
+            return Err(WeightsError(format!(
+                "{file}: metadata hidden, fc, horizon_steps, warmup: expected >= 1, found {hidden}, {fc}, {horizon_steps}, {warmup}"
+            )));
+        }
+        let get = |name: &str, shape: &[usize]| -> Result<Vec<f32>, WeightsError> {
+            let t = st.tensor(name).map_err(|_| {
+                WeightsError(format!(
+                    "{file}: tensor '{name}' missing (expected shape {shape:?})"
+                ))
+            })?;
+            if t.dtype() != Dtype::F32 {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': expected dtype F32, found {:?}",
+                    t.dtype()
+                )));
+            }
+            if t.shape() != shape {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': expected shape {shape:?}, found {:?}",
+                    t.shape()
+                )));
+            }
+            let v: Vec<f32> = t
+                .data()
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect();
+            if v.len() != shape.iter().product::<usize>() || v.iter().any(|x| !x.is_finite()) {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': expected {} finite values",
+                    shape.iter().product::<usize>()
+                )));
+            }
+            Ok(v)
+        };
+        let (h4, m2) = (4 * hidden, 2 * horizon_steps);
+        let scale = get("norm.scale", &[2])?;
+        let scale = match scale.as_slice() {
+            [a, b] if *a > 0.0 && *b > 0.0 => [*a, *b],
+            _ => {
+                return Err(WeightsError(format!(
+                    "{file}: tensor 'norm.scale': expected two positive values, found {scale:?}"
+                )))
+            }
+        };
+        Ok(StreamNet {
+            hidden,
+            fc,
+            horizon_steps,
+            warmup,
+            dt_s,
+            scale,
+            trained_by: meta.get("trained_by").cloned().unwrap_or_default(),
+            training: meta.get("training").cloned().unwrap_or_default(),
+            w_ih: get("lstm.weight_ih_l0", &[h4, 2])?,
+            w_hh: get("lstm.weight_hh_l0", &[h4, hidden])?,
+            b_ih: get("lstm.bias_ih_l0", &[h4])?,
+            b_hh: get("lstm.bias_hh_l0", &[h4])?,
+            fc1_w: get("fc1.weight", &[fc, hidden])?,
+            fc1_b: get("fc1.bias", &[fc])?,
+            fc2_w: get("fc2.weight", &[m2, fc])?,
+            fc2_b: get("fc2.bias", &[m2])?,
+        })
+    }
+
+    /// All tensors with names and shapes (the file's content).
+    pub fn to_tensors(&self) -> Vec<NamedTensor> {
+        let (h, f, h4, m2) = (
+            self.hidden,
+            self.fc,
+            4 * self.hidden,
+            2 * self.horizon_steps,
+        );
+        vec![
+            ("lstm.weight_ih_l0".into(), vec![h4, 2], self.w_ih.clone()),
+            ("lstm.weight_hh_l0".into(), vec![h4, h], self.w_hh.clone()),
+            ("lstm.bias_ih_l0".into(), vec![h4], self.b_ih.clone()),
+            ("lstm.bias_hh_l0".into(), vec![h4], self.b_hh.clone()),
+            ("fc1.weight".into(), vec![f, h], self.fc1_w.clone()),
+            ("fc1.bias".into(), vec![f], self.fc1_b.clone()),
+            ("fc2.weight".into(), vec![m2, f], self.fc2_w.clone()),
+            ("fc2.bias".into(), vec![m2], self.fc2_b.clone()),
+            ("norm.scale".into(), vec![2], self.scale.to_vec()),
+        ]
+    }
+
+    /// The metadata strings.
+    pub fn metadata(&self) -> HashMap<String, String> {
+        let mut m = HashMap::new();
+        m.insert("format".into(), FORMAT.into());
+        m.insert("hidden".into(), self.hidden.to_string());
+        m.insert("fc".into(), self.fc.to_string());
+        m.insert("horizon_steps".into(), self.horizon_steps.to_string());
+        m.insert("warmup".into(), self.warmup.to_string());
+        m.insert("dt_s".into(), self.dt_s.to_string());
+        m.insert("trained_by".into(), self.trained_by.clone());
+        m.insert("training".into(), self.training.clone());
+        m
+    }
+
+    /// The safetensors bytes of this network.
+    pub fn to_bytes(&self) -> Result<Vec<u8>, WeightsError> {
+        serialize(&self.to_tensors(), &self.metadata())
+    }
+
+    /// One LSTM step (Eq. 20) on the normalised input `x`, updating `st` in place.
+    pub fn step(&self, x: [f32; 2], st: &mut LstmState) {
+        let n = self.hidden;
+        if st.h.len() != n || st.c.len() != n || st.gates.len() != 4 * n {
+            *st = LstmState::zeros(n);
+        }
+        let rows = self
+            .w_ih
+            .chunks_exact(2)
+            .zip(self.w_hh.chunks_exact(n))
+            .zip(self.b_ih.iter().zip(&self.b_hh));
+        for (g, ((wi, wh), (bi, bh))) in st.gates.iter_mut().zip(rows) {
+            let xi = wi.iter().zip(&x).fold(0.0f32, |a, (w, v)| a + w * v);
+            *g = (xi + bi) + (dot(wh, &st.h) + bh);
+        }
+        let mut q = st.gates.chunks_exact(n);
+        let (Some(gi), Some(gf), Some(gg), Some(go)) = (q.next(), q.next(), q.next(), q.next())
+        else {
+            return;
+        };
+        let cells = st.h.iter_mut().zip(st.c.iter_mut());
+        for ((((h, c), i), f), (g, o)) in cells.zip(gi).zip(gf).zip(gg.iter().zip(go)) {
+            *c = sigmoid(*f) * *c + sigmoid(*i) * g.tanh();
+            *h = sigmoid(*o) * c.tanh();
+        }
+    }
+
+    /// The head on a hidden state: 2m normalised outputs (`scratch` holds F values).
+    pub fn head_into(&self, h: &[f32], scratch: &mut Vec<f32>, out: &mut Vec<f32>) {
+        dense(&self.fc1_w, &self.fc1_b, h, true, scratch);
+        dense(&self.fc2_w, &self.fc2_b, scratch, false, out);
+    }
+
+    /// The head on a hidden state: 2m normalised outputs.
+    pub fn head(&self, h: &[f32]) -> Vec<f32> {
+        let (mut a, mut y) = (Vec::with_capacity(self.fc), Vec::new());
+        self.head_into(h, &mut a, &mut y);
+        y
+    }
+
+    /// The trajectory in SI units from state `st`: `(heave [m] at dt..m·dt, pitch [rad])`.
+    pub fn trajectory(&self, st: &LstmState) -> (Vec<f64>, Vec<f64>) {
+        let y = self.head(&st.h);
+        let m = self.horizon_steps;
+        let heave = y.iter().take(m).map(|v| (v * self.scale[0]) as f64);
+        let pitch = y.iter().skip(m).map(|v| (v * self.scale[1]) as f64);
+        (heave.collect(), pitch.collect())
+    }
+
+    /// Normalise an SI sample `[heave_m, pitch_rad]` to the network's input.
+    pub fn normalise(&self, s: [f64; 2]) -> [f32; 2] {
+        [
+            (s[0] / self.scale[0] as f64) as f32,
+            (s[1] / self.scale[1] as f64) as f32,
+        ]
+    }
+
+    /// Run over a whole record from h = c = 0 and return the normalised head output after
+    /// every sample (`samples.len()` vectors of 2m); what the pin test compares.
+    pub fn run_normalised(&self, samples: &[[f64; 2]]) -> Vec<Vec<f32>> {
+        let mut st = LstmState::zeros(self.hidden);
+        samples
+            .iter()
+            .map(|s| {
+                self.step(self.normalise(*s), &mut st);
+                self.head(&st.h)
+            })
+            .collect()
+    }
+}
+
+/// Serialise tensors and metadata to safetensors bytes.
+pub fn serialize(
+    tensors: &[NamedTensor],
+    metadata: &HashMap<String, String>,
+) -> Result<Vec<u8>, WeightsError> {
+    let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = tensors
+        .iter()
+        .map(|(n, s, d)| {
+            (
+                n.clone(),
+                s.clone(),
+                d.iter().flat_map(|v| v.to_le_bytes()).collect(),
+            )
+        })
+        .collect();
+    let views: Vec<(String, safetensors::tensor::TensorView<'_>)> = bytes
+        .iter()
+        .map(|(n, s, d)| {
+            safetensors::tensor::TensorView::new(Dtype::F32, s.clone(), d)
+                .map(|v| (n.clone(), v))
+                .map_err(|e| WeightsError(format!("tensor '{n}': {e}")))
+        })
+        .collect::<Result<_, _>>()?;
+    safetensors::serialize(views, Some(metadata.clone()))
+        .map_err(|e| WeightsError(format!("serialise: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dot_matches_naive_sum() {
+        let a: Vec<f32> = (0..19).map(|i| (i as f32 * 0.37).sin()).collect();
+        let b: Vec<f32> = (0..19).map(|i| (i as f32 * 0.11).cos()).collect();
+        let naive: f64 = a.iter().zip(&b).map(|(x, y)| *x as f64 * *y as f64).sum();
+        assert!((dot(&a, &b) as f64 - naive).abs() < 1e-5);
+    }
+
+    /// A 1-cell LSTM step against the closed form of Eq. 20.
+    #[test]
+    fn one_cell_step_is_eq_20() {
+        let net = StreamNet {
+            hidden: 1,
+            fc: 1,
+            horizon_steps: 1,
+            warmup: 1,
+            dt_s: 0.1,
+            scale: [1.0, 1.0],
+            trained_by: String::new(),
+            training: String::new(),
+            // rows i, f, g, o; columns heave, pitch
+            w_ih: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8],
+            w_hh: vec![0.9, -0.1, 0.2, -0.3],
+            b_ih: vec![0.01, 0.02, 0.03, 0.04],
+            b_hh: vec![-0.01, 0.0, 0.01, 0.0],
+            fc1_w: vec![1.0],
+            fc1_b: vec![0.0],
+            fc2_w: vec![1.0, 2.0],
+            fc2_b: vec![0.0, 0.0],
+        };
+        let mut st = LstmState::zeros(1);
+        st.h[0] = 0.5;
+        st.c[0] = -0.2;
+        let x = [0.3f32, -0.7f32];
+        let s = |v: f64| 1.0 / (1.0 + (-v).exp());
+        let pre = |r: usize| {
+            net.w_ih[2 * r] as f64 * 0.3 - net.w_ih[2 * r + 1] as f64 * 0.7
+                + net.w_hh[r] as f64 * 0.5
+                + net.b_ih[r] as f64
+                + net.b_hh[r] as f64
+        };
+        let c = s(pre(1)) * -0.2 + s(pre(0)) * pre(2).tanh();
+        let h = s(pre(3)) * c.tanh();
+        net.step(x, &mut st);
+        assert!((st.c[0] as f64 - c).abs() < 1e-6 && (st.h[0] as f64 - h).abs() < 1e-6);
+        let y = net.head(&st.h);
+        assert!((y[1] - 2.0 * st.h[0].max(0.0)).abs() < 1e-7);
+    }
+}
