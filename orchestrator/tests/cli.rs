@@ -56,6 +56,12 @@ fn run_ok_writes_results_and_stats() {
     let last: Vec<f64> = l[101].split(',').map(|x| x.parse().unwrap()).collect();
     assert_eq!(last[0], 1.0);
     assert!((last[1] - 1.0).abs() < 1e-12, "{last:?}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o644, "result file mode {mode:o}");
+    }
     let stats = std::fs::read_to_string(dir.path().join("res.csv.stats.json")).unwrap();
     assert!(
         stats.contains("\"real_time_factor\"") && stats.contains("\"c3\""),

@@ -151,3 +151,58 @@ fn salvage_restart_from_checkpoint_is_bit_identical() {
 fn salvage_restart_in_a_fresh_unpack_directory() {
     restart(false);
 }
+
+/// Issue 4, Deliver 7: the salvage system as an `.ssp` (packed by the CLI from
+/// `predictor_ar.ssd`, its `.ssv` files and the packaged FMUs) runs through the CLI.
+#[test]
+fn salvage_ssp_packed_and_run_by_the_cli() {
+    let Some(fmus) = fmu_dir() else { return };
+    if !fmus.join("predictor_ar.fmu").is_file() {
+        eprintln!("SKIPPED: predictor_ar.fmu not packaged");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let ssp = dir.path().join("salvage.ssp");
+    let ssd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/predictor_ar.ssd");
+    let master = env!("CARGO_BIN_EXE_sahc-master");
+    let o = std::process::Command::new(master)
+        .arg("pack")
+        .arg(&ssd)
+        .arg("--fmu-dir")
+        .arg(&fmus)
+        .arg("--output")
+        .arg(&ssp)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = dir.path().join("r.csv");
+    let o = std::process::Command::new(master)
+        .arg("run")
+        .arg(&ssp)
+        .args([
+            "--stop",
+            "2",
+            "--record",
+            "wreck.heave,predictor.heave_pred",
+            "--quiet",
+            "--output",
+        ])
+        .arg(&out)
+        .env_remove("SAHC_FMU_DIR")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let l = read(&out);
+    assert_eq!(l[0], "\"time\",\"wreck.heave\",\"predictor.heave_pred\"");
+    assert_eq!(l.len(), 1 + 401, "t0 + 400 steps of 0.005 s");
+}

@@ -47,7 +47,7 @@ def main():
         print(f"libcosim: {fmu}: variables {inp}/{out} not found")
         return 1
     for i in range(1, k):
-        if not ex.connect_real_variables(idx[i - 1], refs[out], idx[i], refs[inp]):
+        if ex.connect_real_variables(idx[i - 1], refs[out], idx[i], refs[inp]) < 0:
             print(f"libcosim: connect failed: {get_last_error_message()}")
             return 1
     warm = max(steps // 10, 1)
@@ -60,7 +60,7 @@ def main():
     if not ok:
         print(f"libcosim: step failed: {get_last_error_message()}")
         return 1
-    print(f"  libcosim fixed-step (libcosimpy)     {dt / (steps * k) * 1e9:8.1} ns per FMU-step")
+    print(f"  libcosim fixed-step (libcosimpy)     {dt / (steps * k) * 1e9:8.1f} ns per FMU-step")
     return 0
 
 

@@ -1,4 +1,5 @@
-//! `sahc-master`: run a co-simulation from an SSP / OSP system structure, or a sweep of them.
+//! `sahc-master`: run a co-simulation from an SSP / OSP system structure, or a sweep of them;
+//! pack an `.ssd` with its parameter sets and FMUs into an `.ssp`.
 //!
 //! Exit codes: 0 success, 2 bad input (arguments, system file, FMU, `--set`, checkpoint),
 //! 3 simulation failure (an FMU error, a discarded step, non-convergence, writing results).
@@ -71,6 +72,18 @@ enum Cmd {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Pack an .ssd, the .ssv files it binds and its FMUs into an .ssp archive.
+    Pack {
+        /// The .ssd (or a directory holding SystemStructure.ssd).
+        ssd: PathBuf,
+        /// Where FMUs not found beside the .ssd are taken from, by file name
+        /// (default: $SAHC_FMU_DIR).
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+        /// The .ssp to write (atomically).
+        #[arg(long)]
+        output: PathBuf,
     },
     /// Run the cases of a sweep file (TOML or JSON) in parallel, or one of them.
     Sweep {
@@ -198,6 +211,18 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
                 stats.real_time_factor,
                 stats.master_overhead_per_step_us
             );
+            Ok(())
+        }
+        Cmd::Pack {
+            ssd,
+            fmu_dir,
+            output,
+        } => {
+            let dir = fmu_dir
+                .or_else(|| std::env::var_os("SAHC_FMU_DIR").map(PathBuf::from))
+                .unwrap_or_else(|| PathBuf::from("."));
+            let p = orchestrator::system::ssp::pack(&ssd, &dir, &output).map_err(bad)?;
+            eprintln!("sahc-master: {} -> {}", ssd.display(), p.display());
             Ok(())
         }
         Cmd::Sweep {

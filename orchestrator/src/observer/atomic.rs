@@ -65,6 +65,14 @@ impl AtomicFile {
             return Ok(());
         };
         let tmp = w.into_inner().map_err(|e| io(&self.dest, e.error()))?;
+        // the temporary is created 0600; a result file is as readable as any other output
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(0o644))
+                .map_err(|e| io(&self.dest, e))?;
+        }
         tmp.as_file().sync_all().map_err(|e| io(&self.dest, e))?;
         tmp.persist(&self.dest)
             .map_err(|e| io(&self.dest, e.error))?;
