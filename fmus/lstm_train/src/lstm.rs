@@ -113,7 +113,9 @@ impl TrainConfig {
     }
 
     /// Parse `--hidden --fc --window --horizon-steps --epochs --lr --decay --decay-every
-    /// --batch --stride --seed --noisy` over the defaults.
+    /// --batch --stride --seed --noisy` over the defaults. (`run_cli` also reads `--out FILE`,
+    /// `--threads T` (default 2), `--time-steps K` (time K steps, write nothing) and
+    /// `--eval FILE` (evaluate a weights file on the test sea).)
     pub fn from_args(args: &[String]) -> Result<Self> {
         let mut c = TrainConfig::default();
         parse(args, "--hidden", &mut c.hidden)?;
@@ -570,6 +572,20 @@ pub fn print_eval(name: &str, ev: &[[[f64; 2]; 6]; 2]) {
     }
 }
 
+/// Evaluate `net` on `test` every 5 samples, print the inference time and the nRMSE table.
+pub fn report_eval(net: &LstmNet, test: &Series) {
+    let t_ev = Instant::now();
+    let ev = evaluate(net, test, 5);
+    let n_pred = window_ends(test.input.len(), net.window, net.horizon_steps)
+        .step_by(5)
+        .count();
+    println!(
+        "inference (FMU forward pass, 1 thread): {:.2} ms per prediction over {n_pred} windows",
+        1e3 * t_ev.elapsed().as_secs_f64() / n_pred as f64
+    );
+    print_eval(&test.label, &ev);
+}
+
 /// The `train` command: `args` are the options after `train`.
 pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
     let cfg = TrainConfig::from_args(args)?;
@@ -585,6 +601,13 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
             .join("fmus/predictor_lstm/resources")
             .join(predictor_lstm::WEIGHTS_FILE)
     });
+    if let Some(f) = opt(args, "--eval") {
+        // Evaluation only: the weights in FILE on the test sea (inputs noisy with --noisy).
+        let net = LstmNet::from_file(Path::new(f)).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let test = series(&[data::test()], cfg.noisy).remove(0);
+        report_eval(&net, &test);
+        return Ok(());
+    }
     println!("train {cfg:?} threads {threads}");
     let t_data = Instant::now();
     let recs = data::training();
@@ -636,16 +659,7 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
         bytes.len(),
         train_s / cfg.epochs.max(1) as f64
     );
-    let t_ev = Instant::now();
-    let ev = evaluate(&stored, &test, 5);
-    let n_pred = window_ends(test.input.len(), cfg.window, cfg.horizon_steps)
-        .step_by(5)
-        .count();
-    println!(
-        "inference (FMU forward pass, 1 thread): {:.2} ms per prediction over {n_pred} windows",
-        1e3 * t_ev.elapsed().as_secs_f64() / n_pred as f64
-    );
-    print_eval(&test.label, &ev);
+    report_eval(&stored, &test);
     Ok(())
 }
 

@@ -251,14 +251,10 @@ impl LstmNet {
     /// `gates` is scratch of length 4H.
     pub fn step(&self, x: [f64; 2], h: &mut [f64], c: &mut [f64], gates: &mut [f64]) {
         let n = self.hidden;
-        for (r, g) in gates.iter_mut().enumerate() {
+        for ((g, row), r) in gates.iter_mut().zip(self.w_hh.chunks_exact(n)).zip(0..) {
             let mut acc = self.b_ih[r] as f64 + self.b_hh[r] as f64;
             acc += self.w_ih[2 * r] as f64 * x[0] + self.w_ih[2 * r + 1] as f64 * x[1];
-            let row = &self.w_hh[r * n..(r + 1) * n];
-            for (w, hv) in row.iter().zip(h.iter()) {
-                acc += *w as f64 * hv;
-            }
-            *g = acc;
+            *g = acc + dot(row, h);
         }
         let sig = |v: f64| 1.0 / (1.0 + (-v).exp());
         for j in 0..n {
@@ -274,14 +270,10 @@ impl LstmNet {
     /// The FC head on a final hidden state: 2m normalised outputs.
     pub fn head(&self, h: &[f64]) -> Vec<f64> {
         let dense = |w: &[f32], b: &[f32], x: &[f64], relu: bool| -> Vec<f64> {
-            let k = x.len();
             b.iter()
-                .enumerate()
-                .map(|(r, bv)| {
-                    let mut acc = *bv as f64;
-                    for (wv, xv) in w[r * k..(r + 1) * k].iter().zip(x) {
-                        acc += *wv as f64 * xv;
-                    }
+                .zip(w.chunks_exact(x.len()))
+                .map(|(bv, row)| {
+                    let acc = *bv as f64 + dot(row, x);
                     if relu {
                         acc.max(0.0)
                     } else {
@@ -321,6 +313,26 @@ impl LstmNet {
         }
         y
     }
+}
+
+/// Dot product of f32 weights and f64 activations, accumulated in f64 in 8 independent lanes
+/// (so that the compiler vectorises it), summed pairwise at the end. `w.len() == x.len()`.
+fn dot(w: &[f32], x: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; 8];
+    let (wc, xc) = (w.chunks_exact(8), x.chunks_exact(8));
+    let (wr, xr) = (wc.remainder(), xc.remainder());
+    for (w8, x8) in wc.zip(xc) {
+        for k in 0..8 {
+            lanes[k] += w8[k] as f64 * x8[k];
+        }
+    }
+    let mut tail = 0.0;
+    for (a, b) in wr.iter().zip(xr) {
+        tail += *a as f64 * b;
+    }
+    ((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
+        + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7]))
+        + tail
 }
 
 /// Serialise tensors and metadata to safetensors bytes, storing every tensor as `dtype`
