@@ -141,13 +141,10 @@ fn salvage_restart_from_checkpoint_is_bit_identical() {
     restart(true);
 }
 
-/// Known FMU bug (barge_motion, not the master): its serialized state holds the absolute
-/// path of the RAO file in the *first* run's unpack directory, and the record is re-read from
-/// it after a restore, so a restart in a fresh process (fresh unpack directory) fails with
-/// "rao_file: ... cannot read". Run with --ignored once barge_motion re-resolves the path
-/// against the restoring instance's resource directory.
+/// A restart in a fresh unpack directory (a new process, another machine): the barge's
+/// serialized state must not depend on the first run's unpack path (it once held the RAO file's
+/// absolute path; fixed in barge_motion, so this guards it).
 #[test]
-#[ignore]
 fn salvage_restart_in_a_fresh_unpack_directory() {
     restart(false);
 }
