@@ -114,7 +114,7 @@ impl TrainConfig {
 
     /// Parse `--hidden --fc --window --horizon-steps --epochs --lr --decay --decay-every
     /// --batch --stride --seed --noisy` over the defaults. (`run_cli` also reads `--out FILE`,
-    /// `--threads T` (default 2), `--time-steps K` (time K steps, write nothing) and
+    /// `--threads T` (default 1), `--time-steps K` (time K steps, write nothing) and
     /// `--eval FILE` (evaluate a weights file on the test sea).)
     pub fn from_args(args: &[String]) -> Result<Self> {
         let mut c = TrainConfig::default();
@@ -592,8 +592,9 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
     let threads: usize = opt(args, "--threads")
         .map(|s| s.parse())
         .transpose()?
-        .unwrap_or(2);
-    // candle's CPU matmul uses rayon; the count is read at first use. Results depend on it.
+        .unwrap_or(1);
+    // candle's CPU matmul uses rayon; the count is read at first use. The shipped weights were
+    // trained on 1 thread (also the fastest on this shared 2-core machine).
     std::env::set_var("RAYON_NUM_THREADS", threads.to_string());
     let time_steps: Option<usize> = opt(args, "--time-steps").map(|s| s.parse()).transpose()?;
     let out = opt(args, "--out").map(PathBuf::from).unwrap_or_else(|| {
