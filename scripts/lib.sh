@@ -38,7 +38,7 @@ ensure_system_packages() {
     else
         echo "system packages: present (cc, pkg-config, libclang, python3-venv)"
     fi
-    command -v cargo >/dev/null 2>&1 || die "cargo not found: install a Rust toolchain (rustup, >= 1.80) first"
+    command -v cargo >/dev/null 2>&1 || die "cargo not found: install a Rust toolchain (rustup, >= 1.85) first"
 }
 
 # .venv with fmpy and libcosimpy at the tested versions (tests/python/requirements.txt).
