@@ -205,6 +205,18 @@ impl CaseSpec {
         self.x = Some(x);
         self
     }
+    /// Relative cost, in full-system simulated seconds (progress and scheduling): a
+    /// prediction-only system steps two FMUs at 0.1 s instead of fourteen at 0.005 s.
+    pub fn cost(&self) -> f64 {
+        // measured: the windowed LSTM costs ≈ 2.3 ms per prediction (10 per simulated s)
+        let f = match self.variant {
+            Variant::PredAr | Variant::PredWiener => 0.02,
+            Variant::PredLstm => 2.5,
+            Variant::Noisy | Variant::NoiseFree => 3.5,
+            _ => 1.0,
+        };
+        self.stop_s * f
+    }
     /// Every override of this case, in the order applied: sea state, mode, then `sets`.
     pub fn all_sets(&self) -> Vec<(String, String)> {
         let mut v = vec![
@@ -240,12 +252,16 @@ pub struct Plan {
     pub horizons_s: Vec<f64>,
     /// Prediction horizons of the AR / Wiener sweeps [s].
     pub swap_horizons_s: Vec<f64>,
-    /// Prediction horizons with the Kalman estimator (little delay to undo) [s].
+    /// Prediction horizons with the Kalman estimator (little delay to undo), AR / Wiener [s].
     pub kalman_horizons_s: Vec<f64>,
+    /// The same for the LSTM (fewer: an LSTM case costs about 3.5 others) [s].
+    pub lstm_kalman_horizons_s: Vec<f64>,
     /// Sensor `estimator` values to compare (the first is the paper's Eq. 21 filter).
     pub estimators: Vec<i32>,
-    /// Horizons of the prediction-only runs (Figs. 9 and 11) [s].
+    /// Horizons of the prediction-only runs (Figs. 9 and 11), AR / Wiener [s].
     pub prediction_horizons_s: Vec<f64>,
+    /// The same for the LSTM [s].
+    pub lstm_prediction_horizons_s: Vec<f64>,
     /// Wiener history windows of the prediction-only runs (the Fig. 9 input-size analogue) [s].
     pub wiener_windows_s: Vec<f64>,
     /// Beyond the paper: sensor noise scale factors (× the sensor FMU's default noise).
@@ -255,16 +271,19 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The default plan: leads −2 … 2 s by 0.1 s, horizons 0.5 … 5 s by 0.5 s.
+    /// The default plan: leads −2 … 2 s by 0.1 s; horizons as listed (fewer for the LSTM,
+    /// whose windowed forward pass makes a case about 3.5 times as costly).
     pub fn default_with(durations: Durations) -> Plan {
         Plan {
             durations,
             leads_s: (-20..=20).map(|i| i as f64 / 10.0).collect(),
-            horizons_s: (1..=10).map(|i| i as f64 / 2.0).collect(),
+            horizons_s: vec![1.0, 2.0, 2.5, 3.0, 3.5, 5.0],
             swap_horizons_s: vec![1.0, 2.0, 3.0, 4.0, 5.0],
             kalman_horizons_s: vec![0.1, 0.2, 0.3, 0.4, 0.6, 0.9, 1.2],
+            lstm_kalman_horizons_s: vec![0.2, 0.4, 0.6, 0.9],
             estimators: vec![0, 1],
             prediction_horizons_s: (1..=10).map(|i| i as f64 / 2.0).collect(),
+            lstm_prediction_horizons_s: vec![0.5, 1.0, 2.0, 3.0, 4.0, 5.0],
             wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
             noise_scales: vec![0.0, 0.5, 1.0, 2.0],
             seas_seeds: Vec::new(),
@@ -473,7 +492,12 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             .set("sensor.estimator", e),
         );
         for var in [Variant::Noisy, Variant::NoisyAr, Variant::NoisyWiener] {
-            for &h in &plan.kalman_horizons_s {
+            let hs = if var == Variant::Noisy {
+                &plan.lstm_kalman_horizons_s
+            } else {
+                &plan.kalman_horizons_s
+            };
+            for &h in hs {
                 v.push(
                     CaseSpec::new(
                         format!("estimator{e}_{}_{}", var.key(), fmt_x(h)),
@@ -491,9 +515,14 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             }
         }
     }
-    // Figs. 9 and 11: prediction only, clean input, the headline length (the paper's 2000 s test set)
+    // Figs. 9 and 11: prediction only, clean input, the sweep length (series kept for Fig. 11)
     for var in [Variant::PredLstm, Variant::PredAr, Variant::PredWiener] {
-        for &h in &plan.prediction_horizons_s {
+        let hs = if var == Variant::PredLstm {
+            &plan.lstm_prediction_horizons_s
+        } else {
+            &plan.prediction_horizons_s
+        };
+        for &h in hs {
             v.push(
                 CaseSpec::new(
                     format!("fig9_{}_{}", var.key(), fmt_x(h)),
@@ -522,7 +551,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
                     Variant::PredWiener,
                     Mode::Sahc,
                     d,
-                    true,
+                    false,
                 )
                 .set("predictor.window", w)
                 .set("predictor.horizon", h)

@@ -32,11 +32,11 @@ struct Cli {
     /// Seeds per sea state with `--all-seas` (1, 2, ... N).
     #[arg(long, default_value_t = 1)]
     seeds: i64,
-    /// Analysed length of the headline cases (Figs. 13, 15, swap) [s].
-    #[arg(long, default_value_t = 2000.0)]
+    /// Analysed length of the headline cases (Figs. 13, 15, swap) [s] (the paper: 2000).
+    #[arg(long, default_value_t = 1000.0)]
     headline: f64,
     /// Analysed length of the sweep cases (Fig. 12, horizon sweeps, estimators, seas) [s].
-    #[arg(long, default_value_t = 600.0)]
+    #[arg(long, default_value_t = 250.0)]
     sweep: f64,
     /// Warm-up before the statistics [s].
     #[arg(long, default_value_t = 50.0)]
@@ -96,9 +96,10 @@ fn main() -> Result<()> {
             .unwrap_or(1)
     });
     eprintln!(
-        "paper: {} cases on {threads} thread(s), {:.0} simulated s in all; results in {}",
+        "paper: {} cases on {threads} thread(s), {:.0} simulated s in all ({:.0} full-system s; progress in those); results in {}",
         list.len(),
         list.iter().map(|c| c.stop_s).sum::<f64>(),
+        list.iter().map(|c| c.cost()).sum::<f64>(),
         cli.out.display()
     );
     let mut results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);

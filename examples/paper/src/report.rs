@@ -1098,12 +1098,12 @@ pub fn write_all(
         paper: "minimal effect; only pitch slightly weakened".into(),
         ours: format!("{} / {}", pct(phc_h.unwrap_or(f64::NAN)), pct(phc_p.unwrap_or(f64::NAN))),
         difference: "qualitative".into(),
-        reason: "600 m slings (k_s = 1.31 MN/m) are already softer than the gas spring; a PHC in series changes the transmissibility by a few % only (physics notes, linear cross-check: 1.10 → 1.15).".into(),
+        reason: "Both are < 15 % (the test). Ours makes the motion larger rather than smaller: the gas spring in series with the 600 m slings (k_s = 1.31 MN/m) softens the suspension, moving the wreck's natural period (4.8 s with locked cylinders, wreck_dynamics README) towards the wave band, so more motion is transmitted; the planning notes' linear cross-check gives a transmissibility of 1.10 → 1.15 (+5 %). The paper's gas volume and PHC damping are not given, which sets the size of this effect.".into(),
         paper_value: None,
         our_value: phc_h,
     });
     let (sh, sp) = change(&idx, "fig13_sahc", "fig13_none");
-    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: heave", pv::SAHC_NO_PRED_HEAVE_PCT, sh, "A 0.6 s loop delay leaves a residual 2·sin(ωτ/2) ≈ 0.31 at Tp 12 s (notes, linear cross-check: −70…−71 %); our wreck is mass variant B (4660 t × 1.5, notes B2) and PID gains follow notes B5, so the loop delay, not the paper's unstated gains, sets the figure."));
+    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: heave", pv::SAHC_NO_PRED_HEAVE_PCT, sh, "A 0.6 s loop delay leaves a residual 2·sin(ωτ/2) ≈ 0.31 at Tp 12 s (notes, linear cross-check: −70…−71 %); our wreck is mass variant B (4660 t × 1.5, notes B2) and the cylinder PID is tuned for a 0.6 s lag (Kp 0.14, Ki 0.02, sahc_cylinder README), so the loop lag, not the paper's unstated gains, sets the figure."));
     comps.push(cmp_pct("SAHC no prediction (no noise) vs none: pitch", pv::SAHC_NO_PRED_PITCH_PCT, sp, "The linear model predicts the same reduction in pitch as in heave (notes, linear cross-check); the paper's lower pitch figure is not explained by it (coupling or non-linearity of their implementation)."));
     let (lh, lp) = change(&idx, "fig13_lstm_p0_6", "fig13_sahc");
     comps.push(cmp_pct("LSTM 0.6 s prediction vs SAHC no prediction: heave", pv::PRED_06_VS_NO_PRED_HEAVE_PCT, lh, "Limited by the predictor's 0.6 s error and by how much of the loop lag is a pure delay; see the oracle row below for the ideal-prediction bound."));
@@ -1131,7 +1131,7 @@ pub fn write_all(
             paper: format!("{:.1} s", pv::BEST_ORACLE_LEAD_S),
             ours: format!("{:.1} / {:.1} s ({:.2} / {:.2} s)", b.heave_lead_s, b.pitch_lead_s, b.heave_lead_refined_s, b.pitch_lead_refined_s),
             difference: format!("{:+.2} s", b.heave_lead_refined_s - pv::BEST_ORACLE_LEAD_S),
-            reason: "The PID gains (Kp ≈ 0.15, Ki ≈ 0.025, notes B5) were chosen so that the position loop's time constant 2A_a/(K_q·Kp) is 0.6 s; the minimum lies at that delay.".into(),
+            reason: "The cylinder PID (Kp = 0.14, Ki = 0.02, sahc_cylinder README) was tuned for the paper's 0.6 s lag (measured 0.61 s phase lag at 0.52 rad/s, first-order estimate 2A_a/(K_q·Kp) = 0.62 s); the minimum lies at that lag, as in the paper.".into(),
             paper_value: Some(pv::BEST_ORACLE_LEAD_S),
             our_value: Some(b.heave_lead_refined_s),
         });
@@ -1147,7 +1147,7 @@ pub fn write_all(
         our_value: nh,
     });
     let (qh, qp) = change(&idx, "fig15_lstm_p3_0", "fig13_none");
-    let amp = "The filtered input is 30 % smaller at Tp 12 s (|H| = 0.70, notes B6) and the LSTM was trained on clean data, so even a perfect delay compensation leaves ≈ 30 % residual; residual noise adds to it.";
+    let amp = "The filtered input is 30 % smaller at Tp 12 s (|H| = 0.70, notes B6) and the shipped LSTM was trained on clean data (predictor_lstm README; `train --noisy` is not shipped), so it predicts the filtered signal: even a perfect delay compensation leaves ≈ 30 % of the motion; residual noise adds to it.";
     comps.push(cmp_pct(
         "noise + filter, LSTM 3 s vs none: heave",
         pv::NOISY_PRED_3_HEAVE_PCT,
@@ -1193,7 +1193,7 @@ pub fn write_all(
     let _ = writeln!(md, "- Wall time of this run: **{wall_s:.1} s** on {threads} thread(s); {} cases, {:.0} simulated s.", results.len(), results.iter().map(|r| r.spec.stop_s).sum::<f64>());
     let _ = writeln!(
         md,
-        "- Sea: Fig. 4 preset 5 (Hs 3 m, Tp 12 s, JONSWAP γ 3.3), the barge FMU's default seed. Headline cases (Figs. 13, 15, swap): {:.0} s analysed after {:.0} s warm-up. Sweep cases (Fig. 12, prediction-time sweeps, estimator, sea states): **shortened** to {:.0} s after the same warm-up to fit the time budget; all cases of one figure use the same sea record, so their differences are not sampling noise.",
+        "- Sea: Fig. 4 preset 5 (Hs 3 m, Tp 12 s, JONSWAP γ 3.3), the barge FMU's default seed. Headline cases (Figs. 13, 15, swap): {:.0} s analysed after {:.0} s warm-up (the paper: 2000 s). Sweep cases (Fig. 12, prediction-time sweeps, estimator, beyond, prediction-only Figs. 9/11, sea states): **shortened** to {:.0} s after the same warm-up to fit the time budget; all cases of one figure use the same sea record, so their differences are not sampling noise, but a sweep case's STD differs from the headline case's at the same setting (a shorter window of the same record).",
         plan.durations.headline_s, plan.durations.warmup_s, plan.durations.sweep_s
     );
     let _ = writeln!(md, "- STD = population standard deviation over the analysed window. Reductions are `100·(STD/STD_ref − 1)`; negative = smaller motion.");
@@ -1287,10 +1287,6 @@ pub fn write_all(
     }
     let _ = writeln!(md);
     std_table(&mut md, &idx, results, &swap);
-    let _ = writeln!(
-        md,
-        "## Beyond the paper: how far the wreck motion can be pushed with noise\n"
-    );
     beyond_section(&mut md, &idx, results, &best_h, &f12, &perr);
     let _ = writeln!(md, "## Predictions (Figs. 9 and 11: `fig9_prediction_nrmse.svg/.csv`, `fig11_rolling_predictions.svg/.csv`)\n");
     let _ = writeln!(md, "nRMSE = RMSE(prediction(t) − truth(t + horizon)) / STD(truth), after the warm-up, from the predictor FMUs' outputs in the master runs (noisy rows include the filter's error: they are measured against the clean motion). The paper's Fig. 9 varies the LSTM input length (10–30 s); that needs one network trained per input length, which the predictor crates do not ship, so the input-size comparison is made with the Wiener predictor's `window` parameter (10–30 s), set by the scenario (`fig9w_*`); the LSTM, AR and Wiener rows with clean input come from the prediction-only systems `prediction_{{lstm,ar,wiener}}.ssd` (barge → predictor, 0.1 s step, the headline length). Fig. 11 (`fig11_rolling_predictions`) shows the LSTM at 0.5, 2 and 5 s (the Wiener predictor if the LSTM failed).\n");
@@ -1485,7 +1481,7 @@ fn beyond_section(
     if let Some(p) = cl.iter().min_by(|a, b| a.horizon_s.total_cmp(&b.horizon_s)) {
         let _ = writeln!(md, "- The predictors amplify the estimator's residual noise: with Kalman input, {} at {:.1} s has nRMSE {:.2} against the true motion (clean input: the `clean input` rows of the Fig. 9 table), growing with the horizon (closed-loop rows there).", p.predictor, p.horizon_s, p.heave_nrmse);
     }
-    let _ = writeln!(md, "- What limits it, from these runs: (1) **noise**: the reduction falls steadily with the noise level (table above; at noise × 0 the same configuration reaches the noise-free figure); (2) **the estimator's lag / gain**: Eq. 21 delays the motion ≈ 2.2 s and cuts it to ≈ 0.7 (Fig. 14 table), so its predictor must look ≈ 2.8 s ahead, where prediction errors are large; the Kalman wave-model observer has almost no lag and unit gain but passes more noise; (3) **noise amplification by the predictor**: the AR and Wiener predictors were fitted to clean motion, so their long-horizon weights amplify residual noise (nRMSE > 1 with Eq. 21 input at 3 s), which is why they only help at short horizons after the Kalman estimator; a predictor fitted to noisy, filtered inputs against clean targets (`lstm_train train --noisy`) is the remedy; (4) saturation: valve / stroke saturation (tables) when the reference is noisy.\n");
+    let _ = writeln!(md, "- What limits it, from these runs: (1) **noise**: the reduction falls steadily with the noise level (table above; noise × 0 is this configuration's noise-free limit, short of the oracle bound because its horizon was chosen for the noise, not for the 0.6 s loop lag); (2) **the estimator's lag / gain**: Eq. 21 delays the motion ≈ 2.2 s and cuts it to ≈ 0.7 (Fig. 14 table), so its predictor must look ≈ 2.8 s ahead, where prediction errors are large; the Kalman wave-model observer has almost no lag and unit gain but passes more noise (3.5 × the Eq. 21 filter's residual, sensor_filter README); (3) **noise amplification by the predictor**: the AR and Wiener predictors were fitted to clean motion, so their long-horizon weights amplify residual noise (nRMSE > 1 with Eq. 21 input at 3 s), which is why they only help at short horizons after the Kalman estimator; a predictor fitted to noisy, filtered inputs against clean targets (`lstm_train train --noisy`) is the remedy; (4) saturation: valve / stroke saturation (tables) when the reference is noisy.\n");
 }
 
 #[cfg(test)]

@@ -347,7 +347,7 @@ pub fn run_all(
     let total: f64 = cases
         .iter()
         .filter(|c| systems.loaded.contains_key(&c.variant))
-        .map(|c| c.stop_s)
+        .map(|c| c.cost())
         .sum();
     let bar = if quiet {
         ProgressBar::hidden()
@@ -356,16 +356,17 @@ pub fn run_all(
     };
     bar.set_style(
         ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} simulated s ({eta} left) {msg}",
+            "{elapsed_precise} [{bar:40}] {pos}/{len} s ({eta} left) {msg}",
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
     let done = AtomicUsize::new(0);
     let next = AtomicUsize::new(0);
+    let t_start = Instant::now();
     // longest first, so that no long case starts last (results stay in case order)
     let mut order: Vec<usize> = (0..cases.len()).collect();
-    order.sort_by(|&a, &b| cases[b].stop_s.total_cmp(&cases[a].stop_s).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| cases[b].cost().total_cmp(&cases[a].cost()).then(a.cmp(&b)));
     let results: Mutex<Vec<Option<CaseResult>>> =
         Mutex::new((0..cases.len()).map(|_| None).collect());
     let acc = Mutex::new(0.0f64);
@@ -379,7 +380,7 @@ pub fn run_all(
                 let r = match (systems.loaded.get(&spec.variant), opts.get(&spec.name)) {
                     (Some((_, sys)), Some(o)) => run_case(spec, sys, o, &mut |ds| {
                         if let Ok(mut a) = acc.lock() {
-                            *a += ds;
+                            *a += ds * spec.cost() / spec.stop_s.max(1e-9);
                             bar.set_position(a.round() as u64);
                         }
                     }),
@@ -408,7 +409,17 @@ pub fn run_all(
                     ),
                 };
                 bar.set_message(format!("{k}/{} cases; last {status}", cases.len()));
-                if r.error.is_some() {
+                if bar.is_hidden() && !quiet {
+                    // no terminal (log file, CI): one line per case instead of the bar
+                    let done_s = acc.lock().map(|a| *a).unwrap_or(0.0);
+                    eprintln!(
+                        "[{:>6.1} s] {k}/{} cases, {:.0}/{:.0} full-system s: {status}",
+                        t_start.elapsed().as_secs_f64(),
+                        cases.len(),
+                        done_s,
+                        total
+                    );
+                } else if r.error.is_some() {
                     bar.println(format!("case {status}"));
                 }
                 if let Ok(mut v) = results.lock() {
