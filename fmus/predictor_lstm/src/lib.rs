@@ -92,9 +92,16 @@ impl Predictor for Lstm {
         let traj = self.net.predict_trajectory(window);
         let m = self.net.horizon_steps;
         let cur = window.last().copied().unwrap_or([0.0; 2]);
+        let (Some(h), Some(p)) = (traj.get(..m), traj.get(m..)) else {
+            return Err(ModelError::Error(format!(
+                "predictor_lstm: network gave {} outputs, expected {}",
+                traj.len(),
+                2 * m
+            )));
+        };
         Ok([
-            interpolate(cur[0], &traj[..m], horizon_s, self.net.dt_s),
-            interpolate(cur[1], &traj[m..], horizon_s, self.net.dt_s),
+            interpolate(cur[0], h, horizon_s, self.net.dt_s),
+            interpolate(cur[1], p, horizon_s, self.net.dt_s),
         ])
     }
 }

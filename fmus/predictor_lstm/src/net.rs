@@ -72,15 +72,14 @@ fn meta_usize(
     key: &str,
     file: &str,
 ) -> Result<usize, WeightsError> {
-    meta.get(key)
-        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?
-        .parse()
-        .map_err(|_| {
-            WeightsError(format!(
-                "{file}: metadata '{key}': expected an unsigned integer, found {:?}",
-                meta[key]
-            ))
-        })
+    let v = meta
+        .get(key)
+        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?;
+    v.parse().map_err(|_| {
+        WeightsError(format!(
+            "{file}: metadata '{key}': expected an unsigned integer, found {v:?}"
+        ))
+    })
 }
 
 impl LstmNet {
@@ -494,7 +493,7 @@ mod tests {
         assert_eq!(f32_to_f16(1e6), 0x7c00);
         assert_eq!(f32_to_f16(1e-9), 0);
         // Relative error of rounding <= 2^-11 for normal values.
-        for x in [0.1f32, -0.337, 3.14159, 1234.5, 7.0e-5] {
+        for x in [0.1f32, -0.337, 2.71, 1234.5, 7.0e-5] {
             let y = f16_to_f32(f32_to_f16(x));
             assert!(((y - x) / x).abs() <= f32::powi(2.0, -11), "{x} -> {y}");
         }
