@@ -254,10 +254,9 @@ fn unit_mismatch_m_vs_deg() {
     .unwrap();
     c.expect_bad(
         &osp,
-        &[
-            s("OspSystemStructure.xml"),
-            s("connection d1.y -> c2.u: unit m expected by c2.u, found deg"),
-        ],
+        &[s(
+            "OspSystemStructure.xml:9: connection d1.y -> c2.u: unit m expected by c2.u, found deg",
+        )],
     );
 }
 
