@@ -75,6 +75,10 @@ fn unwrap_phase(p: &mut [f64]) {
     }
 }
 
+/// Largest ω accepted [rad/s] (a period of 6 ms; ocean-wave tables end near 10 rad/s). Keeps
+/// the long-wave pitch limit ω²/g below the table finite: a table starting at ω = 1e200 gave an
+/// infinite pitch RAO (resource_readers fuzz target, crash-90a8a5dd).
+pub const MAX_OMEGA_RAD_S: f64 = 1e3;
 /// Largest RAO amplitude accepted (|heave| [m/m], |pitch| [rad/m]).
 pub const MAX_AMPLITUDE: f64 = 1e3;
 /// Largest |phase| accepted [rad].
@@ -155,10 +159,10 @@ impl RaoTable {
                 (None, Some(c)) => 2.0 * std::f64::consts::PI / get(c, "period_s")?,
                 (None, None) => return Err(ferr(hline + 1, "missing column 'omega_rad_s'".into())),
             };
-            if !(omega > 0.0 && omega.is_finite()) {
+            if !(omega > 0.0 && omega <= MAX_OMEGA_RAD_S) {
                 return Err(ferr(
                     ln + 1,
-                    format!("column 'omega_rad_s': a finite ω > 0 expected, found {omega}"),
+                    format!("column 'omega_rad_s': 0 < ω <= {MAX_OMEGA_RAD_S:e} rad/s expected, found {omega}"),
                 ));
             }
             let ha = get(idx[0], need[0])?;
@@ -404,7 +408,15 @@ mod tests {
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("line 2") && e.contains("finite"), "{e}");
+        assert!(e.contains("line 2") && e.contains("rad/s expected"), "{e}");
+        // ω far above any wave table (the long-wave pitch limit ω²/g overflowed below it).
+        let e = RaoTable::from_csv_str(
+            &format!("{h}\n1,1e200,1,0,0.01,0\n1,2e200,1,0,0.01,0\n"),
+            "my.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 2") && e.contains("omega_rad_s"), "{e}");
         let e = RaoTable::from_csv_str(
             &format!("{h}\n10,0.6,1e308,0,0.01,0\n12,0.5,1,0,0.01,0\n"),
             "my.csv",
