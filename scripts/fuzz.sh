@@ -138,6 +138,13 @@ for p in glob.glob(os.path.join(root, "fmus/predictor_lstm/resources/*.safetenso
     if len(d) < 1 << 20:
         put("resource_readers", "lstm_" + os.path.basename(p), b"\x03" + d)
 PY
+    # Inputs that once crashed (fuzz/regressions/<target>/, committed): replayed by every run.
+    local t
+    for t in fmi_abi model_description system_structure resource_readers; do
+        if [ -d "$FUZZ/regressions/$t" ]; then
+            cp "$FUZZ/regressions/$t"/* "$out/$t/" 2>/dev/null || true
+        fi
+    done
 }
 
 # Run one target for $2 seconds on corpus dir $3 (plus the seeds in $4). Prints one summary

@@ -36,8 +36,12 @@ fn rao(data: &[u8]) {
     };
     let (lo, hi) = t.omega_range();
     assert!(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo, "accepted ω range {lo}..{hi}");
-    for k in 0..=16 {
-        let w = lo * 0.5 + (hi * 1.5 - lo * 0.5) * k as f64 / 16.0;
+    // Below, at and above the table, and mid-way in the first intervals (computed without
+    // overflow: ω up to f64::MAX is a valid table entry; an early version of this check
+    // overflowed on hi·1.5 itself).
+    let mut ws = vec![lo * 0.5, lo, hi, (hi * 1.5).min(f64::MAX)];
+    ws.extend(t.omega_rad_s.windows(2).take(16).map(|p| p[0] + (p[1] - p[0]) * 0.5));
+    for w in ws {
         let (h, p) = (t.heave(w), t.pitch(w));
         assert!(
             h.re.is_finite() && h.im.is_finite() && p.re.is_finite() && p.im.is_finite(),
