@@ -474,7 +474,7 @@ pub fn train(
         },
     )?;
     // Phases and shuffles use their own stream, so they do not depend on the network size.
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x5eed_0f_da7a);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x005e_ed0f_da7a);
     let mut steps = 0usize;
     for e in 0..cfg.epochs {
         let lr = cfg.lr_at(e);
