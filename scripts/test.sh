@@ -34,5 +34,8 @@ stage "cargo xtask package -> $FMU_DIR" cargo xtask package
 # reuse it (a debug test build would compile the dependency tree a second time).
 stage "cargo test --workspace --release" cargo test --workspace --release
 stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" tests/python/check_fmus.py "$FMU_DIR"
+MASTER="$(target_dir)/release/sahc-master"
+stage "sahc-master binary" cargo build --release -p orchestrator --bin sahc-master
+stage "third-party FMUs (pythonfmu) in sahc-master vs fmpy/libcosim" "$VENV/bin/python" tests/python/check_thirdparty.py --master "$MASTER"
 report
 echo "FMUs: $FMU_DIR"
