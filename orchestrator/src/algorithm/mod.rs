@@ -25,7 +25,10 @@
 //!   so no slave and no recorded row sees a value before its time; in between, the buffer
 //!   holds the outputs of its previous step (zero-order hold). This is libcosim's
 //!   `fixed_step_algorithm` convention (it transfers a decimated simulator's outputs when
-//!   `step_counter % d == 0` after the step). A strongly coupled group (below) publishes
+//!   `step_counter % d == 0` after the step) where one end of a connection has `d = 1` or
+//!   both have the same `d`; between two different decimations libcosim transfers only every
+//!   `lcm(d_from, d_to)` steps, the master at each step of the receiver. A strongly coupled
+//!   group (below) publishes
 //!   when it steps; give its members decimation 1 (the mechanical loop of the salvage system).
 //! * **Strong coupling** (coupled groups = strongly connected components of the connection
 //!   graph, when enabled): every member's FMU state is saved at `t_n`; the group is stepped in
