@@ -36,6 +36,7 @@ stage "cargo test --workspace --release" cargo test --workspace --release
 stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" tests/python/check_fmus.py "$FMU_DIR"
 MASTER="$(target_dir)/release/sahc-master"
 stage "sahc-master binary" cargo build --release -p orchestrator --bin sahc-master
+stage "libcosim vs sahc-master Jacobi (salvage OSP, 120 s)" "$VENV/bin/python" tests/python/libcosim_salvage.py "$FMU_DIR" "$MASTER"
 stage "third-party FMUs (pythonfmu) in sahc-master vs fmpy/libcosim" "$VENV/bin/python" tests/python/check_thirdparty.py --master "$MASTER"
 report
 echo "FMUs: $FMU_DIR"
