@@ -185,7 +185,7 @@ impl TrainCost {
 pub fn training_costs(steps: usize) -> Result<Vec<TrainCost>> {
     let mut out = vec![];
     let scfg = crate::stream::StreamConfig::default();
-    let (recs, scale) = crate::stream::normalised_training();
+    let (recs, scale) = crate::stream::normalised_training(false);
     let time = |f: &mut dyn FnMut(usize) -> Result<()>| -> Result<(f64, f64)> {
         f(1)?;
         let (w0, c0) = (Instant::now(), cpu_seconds());

@@ -199,12 +199,13 @@ impl TrajectoryPredictor for WindowedLstmTraj {
 
 /// The streaming LSTM (`predictor_lstm_stream`'s step, every sample).
 pub struct StreamTraj {
+    pub label: String,
     pub p: LstmStream,
 }
 
 impl TrajectoryPredictor for StreamTraj {
     fn name(&self) -> String {
-        "lstm_stream".into()
+        self.label.clone()
     }
     fn feed(&mut self, x: &[[f64; 2]], want: bool, ks: &[usize]) -> Option<Vec<[f64; 2]>> {
         self.p.push(*x.last()?);
@@ -397,7 +398,8 @@ pub fn stream_weights(root: &Path) -> PathBuf {
 
 /// The shipped predictors (those whose resources exist; `notes` says which are missing):
 /// persistence, AR (shipped coefficients), Wiener (test spectrum, 30 s window), windowed LSTM,
-/// noisy-trained windowed LSTM if present, streaming LSTM.
+/// noisy-trained windowed LSTM if present, streaming LSTM, noisy-trained streaming LSTM if
+/// present (`lstm_stream_noisy.safetensors`).
 pub fn shipped_predictors(
     root: &Path,
     notes: &mut Vec<String>,
@@ -421,11 +423,18 @@ pub fn shipped_predictors(
             Err(e) => notes.push(format!("{label}: not evaluated ({e})")),
         }
     }
-    match StreamNet::from_file(&stream_weights(root)) {
-        Ok(net) => v.push(Box::new(StreamTraj {
-            p: LstmStream::new(Arc::new(net)),
-        })),
-        Err(e) => notes.push(format!("lstm_stream: not evaluated ({e})")),
+    for (label, file) in [
+        ("lstm_stream", predictor_lstm_stream::WEIGHTS_FILE),
+        ("lstm_stream_noisy", "lstm_stream_noisy.safetensors"),
+    ] {
+        let p = root.join("fmus/predictor_lstm_stream/resources").join(file);
+        match StreamNet::from_file(&p) {
+            Ok(net) => v.push(Box::new(StreamTraj {
+                label: label.into(),
+                p: LstmStream::new(Arc::new(net)),
+            })),
+            Err(e) => notes.push(format!("{label}: not evaluated ({e})")),
+        }
     }
     Ok(v)
 }
@@ -449,10 +458,12 @@ pub struct LengthSweep {
 
 /// Fig. 9 sweep on the clean test inputs. AR: order = length/dt refitted; Wiener: window =
 /// length; windowed LSTM: `crate::lstm::train` with its default configuration except
-/// `window` = length/dt and `epochs` = `lstm_epochs` (0 skips the LSTM: the retraining is the
-/// expensive part).
+/// `window` = length/dt, `epochs` = `lstm_epochs` and `stride` = `lstm_stride` (window ends
+/// per record and epoch; 0 epochs skips the LSTM: the retraining is the expensive part, and
+/// such short trainings rank the lengths, they do not reach the shipped network's accuracy).
 pub fn length_sweep(
     lstm_epochs: usize,
+    lstm_stride: usize,
     stride: usize,
     log: &mut dyn FnMut(&str),
 ) -> Result<LengthSweep> {
@@ -480,6 +491,7 @@ pub fn length_sweep(
             let cfg = crate::lstm::TrainConfig {
                 window: n,
                 epochs: lstm_epochs,
+                stride: lstm_stride,
                 ..Default::default()
             };
             let t0 = std::time::Instant::now();
@@ -608,6 +620,8 @@ pub struct EvalOptions {
     pub stride: usize,
     /// Epochs of each Fig. 9 LSTM retraining (0 = skip the LSTM in the sweep).
     pub fig9_epochs: usize,
+    /// Window-end stride of those retrainings (larger = fewer steps per epoch).
+    pub fig9_stride: usize,
     /// Skip the whole length sweep.
     pub skip_sweep: bool,
 }
@@ -617,6 +631,7 @@ impl Default for EvalOptions {
         EvalOptions {
             stride: 2,
             fig9_epochs: 3,
+            fig9_stride: 100,
             skip_sweep: false,
         }
     }
@@ -688,7 +703,7 @@ pub fn run(
         None
     } else {
         log("input-length sweep (Fig. 9)");
-        let s = length_sweep(opts.fig9_epochs, opts.stride.max(4), log)?;
+        let s = length_sweep(opts.fig9_epochs, opts.fig9_stride, opts.stride.max(4), log)?;
         write(&out.join("nrmse_vs_input_length.csv"), &length_csv(&s))?;
         svg::length_plot(&out.join("nrmse_vs_input_length.svg"), &s)?;
         Some(s)

@@ -5,9 +5,9 @@
 //! * `train [--hidden H] [--epochs E] [--lr LR] [--window N] [--out FILE] [--seed S] ...`: train
 //!   the windowed LSTM (options: `lstm_train::lstm::TrainConfig::from_args`).
 //! * `train-stream [--epochs E] [--hidden H] [--fc F] [--lr LR] [--seed S] [--streams S]
-//!   [--tbptt T] [--decay-every D] [--max-steps N] [--out FILE]`:
+//!   [--tbptt T] [--decay-every D] [--max-steps N] [--noisy] [--out FILE]`:
 //!   train the streaming LSTM (`lstm_train::stream`).
-//! * `eval --out DIR [--stride K] [--fig9-epochs E] [--skip-sweep]`: nRMSE tables, Fig. 9
+//! * `eval --out DIR [--stride K] [--fig9-epochs E] [--fig9-stride S] [--skip-sweep]`: nRMSE tables, Fig. 9
 //!   sweep, Fig. 11 rolling predictions as CSV + SVG (`lstm_train::eval`).
 //! * `bench [--train-steps K]`: inference latency and training cost (`lstm_train::bench`).
 
@@ -103,8 +103,16 @@ fn train_stream(args: &[String]) -> Result<()> {
     if let Some(v) = num("--decay-every")? {
         cfg.decay_every = v as usize;
     }
+    cfg.noisy = args.iter().any(|a| a == "--noisy");
     let out = opt(args, "--out").map(PathBuf::from).unwrap_or_else(|| {
-        workspace_root().join("fmus/predictor_lstm_stream/resources/lstm_stream.safetensors")
+        let f = if cfg.noisy {
+            "lstm_stream_noisy.safetensors"
+        } else {
+            "lstm_stream.safetensors"
+        };
+        workspace_root()
+            .join("fmus/predictor_lstm_stream/resources")
+            .join(f)
     });
     println!("train-stream {cfg:?}");
     println!("epoch  lr        train_mse  val_nRMSE@3s heave  pitch  seconds");
@@ -128,6 +136,9 @@ fn eval(args: &[String]) -> Result<()> {
     }
     if let Some(v) = opt(args, "--fig9-epochs") {
         o.fig9_epochs = v.parse().context("--fig9-epochs")?;
+    }
+    if let Some(v) = opt(args, "--fig9-stride") {
+        o.fig9_stride = v.parse().context("--fig9-stride")?;
     }
     o.skip_sweep = args.iter().any(|a| a == "--skip-sweep");
     let out = opt(args, "--out")

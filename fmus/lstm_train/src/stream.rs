@@ -23,7 +23,7 @@
 
 use crate::data::{self, DT_S};
 use anyhow::{Context, Result};
-use candle_core::{DType, Device, IndexOp, Tensor, Var};
+use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
 use predictor_lstm_stream::{LstmState, StreamNet};
 use rand::{Rng, SeedableRng};
@@ -57,6 +57,8 @@ pub struct StreamConfig {
     pub seed: u64,
     /// Stop after this many optimizer steps in total (benchmarks); `None` = all.
     pub max_steps: Option<usize>,
+    /// Inputs noisy + low-pass filtered, targets clean (see [`normalised_training`]).
+    pub noisy: bool,
 }
 
 impl Default for StreamConfig {
@@ -68,13 +70,14 @@ impl Default for StreamConfig {
             warmup: 250,
             streams_per_record: 4,
             tbptt: 100,
-            epochs: 12,
+            epochs: 40,
             lr: 3e-3,
             lr_decay: 0.5,
-            decay_every: 4,
+            decay_every: 10,
             mask_first: 50,
             seed: 1,
             max_steps: None,
+            noisy: false,
         }
     }
 }
@@ -166,31 +169,36 @@ impl CandleStream {
 
     /// Forward over a chunk `x` [B, T, 2] from state (h0, c0) [B, H]: returns the head output
     /// [B, T, 2m] and the final (h, c).
+    ///
+    /// Per step `g = [x_t, 1]·[W_ih | b_ih + b_hh]ᵀ + h·W_hhᵀ`, then the windowed trainer's fused
+    /// cell ops (`crate::lstm::cell::CellC`, `CellH`, backward written out). The inputs are
+    /// constants sliced per step, so the backward pass does not scatter into a tracked
+    /// [B, T, 4H] projection (that graph was ~10× slower).
     pub fn forward(
         &self,
         x: &Tensor,
         h0: &Tensor,
         c0: &Tensor,
     ) -> Result<(Tensor, Tensor, Tensor)> {
+        use crate::lstm::cell::{CellC, CellH};
         let (b, t, _) = x.dims3()?;
         let hd = self.hidden;
-        let bias = (self.b_ih.as_tensor() + self.b_hh.as_tensor())?;
-        let xp = x
-            .reshape((b * t, 2))?
-            .matmul(&self.w_ih.t()?)?
-            .broadcast_add(&bias)?
-            .reshape((b, t, 4 * hd))?;
-        let whh_t = self.w_hh.t()?;
-        let (mut h, mut c) = (h0.clone(), c0.clone());
+        let bias = (self.b_ih.as_tensor() + self.b_hh.as_tensor())?.unsqueeze(1)?;
+        let w_aug_t = Tensor::cat(&[self.w_ih.as_tensor(), &bias], 1)?
+            .t()?
+            .contiguous()?;
+        let whh_t = self.w_hh.as_tensor().t()?.contiguous()?;
+        let ones = Tensor::ones((b, t, 1), DType::F32, x.device())?;
+        // [T, B, 3], detached: no gradient flows to the data.
+        let xa = Tensor::cat(&[&x.detach(), &ones], 2)?
+            .transpose(0, 1)?
+            .contiguous()?;
+        let (mut h, mut c) = (h0.contiguous()?, c0.contiguous()?);
         let mut hs = Vec::with_capacity(t);
         for k in 0..t {
-            let g = (xp.i((.., k, ..))? + h.matmul(&whh_t)?)?;
-            let i = candle_nn::ops::sigmoid(&g.narrow(1, 0, hd)?)?;
-            let f = candle_nn::ops::sigmoid(&g.narrow(1, hd, hd)?)?;
-            let gg = g.narrow(1, 2 * hd, hd)?.tanh()?;
-            let o = candle_nn::ops::sigmoid(&g.narrow(1, 3 * hd, hd)?)?;
-            c = ((f * &c)? + (i * gg)?)?;
-            h = (o * c.tanh()?)?;
+            let g = (xa.get(k)?.matmul(&w_aug_t)? + h.matmul(&whh_t)?)?;
+            c = g.apply_op2(&c, CellC)?;
+            h = g.apply_op2(&c, CellH)?;
             hs.push(h.clone());
         }
         let hs = Tensor::stack(&hs, 1)?.reshape((b * t, hd))?;
@@ -235,8 +243,11 @@ impl CandleStream {
     }
 }
 
-/// The normalised training records `[N][2]` and the divisors (pooled training std per channel).
-pub fn normalised_training() -> (Vec<Vec<[f32; 2]>>, [f32; 2]) {
+/// The normalised training records, per sample `[input heave, input pitch, target heave,
+/// target pitch]`, and the divisors (pooled std of the clean training records per channel).
+/// With `noisy`, the inputs are noisy + Eq. 21 low-pass filtered (`crate::lstm::noisy_filtered`,
+/// noise seed 1000 + record index, as the windowed network's `--noisy`), the targets clean.
+pub fn normalised_training(noisy: bool) -> (Vec<Vec<[f32; 4]>>, [f32; 2]) {
     let recs = data::training();
     let pooled = |c: usize| {
         let all: Vec<f64> = recs
@@ -254,12 +265,31 @@ pub fn normalised_training() -> (Vec<Vec<[f32; 2]>>, [f32; 2]) {
     let scale = [pooled(0), pooled(1)];
     let xs = recs
         .iter()
-        .map(|r| {
-            r.series
+        .enumerate()
+        .map(|(i, r)| {
+            let clean: Vec<[f64; 2]> = r
+                .series
                 .heave_m
                 .iter()
                 .zip(&r.series.pitch_rad)
-                .map(|(h, p)| [(h / scale[0]) as f32, (p / scale[1]) as f32])
+                .map(|(h, p)| [*h, *p])
+                .collect();
+            let input = if noisy {
+                crate::lstm::noisy_filtered(&clean, 1000 + i as u64)
+            } else {
+                clean.clone()
+            };
+            input
+                .iter()
+                .zip(&clean)
+                .map(|(u, y)| {
+                    [
+                        (u[0] / scale[0]) as f32,
+                        (u[1] / scale[1]) as f32,
+                        (y[0] / scale[0]) as f32,
+                        (y[1] / scale[1]) as f32,
+                    ]
+                })
                 .collect()
         })
         .collect();
@@ -296,22 +326,24 @@ pub fn validation_series() -> barge_motion::synth::BargeSeries {
     )
 }
 
-/// nRMSE (RMSE / signal std) of `net` at `k` steps on `s`, after the warm-up.
-pub fn nrmse_at(net: &StreamNet, s: &barge_motion::synth::BargeSeries, k: usize) -> [f64; 2] {
+/// nRMSE (RMSE / std of the clean `truth`) of `net` at `k` steps, fed `input`, after the
+/// warm-up.
+pub fn nrmse_at(net: &StreamNet, input: &[[f64; 2]], truth: &[[f64; 2]], k: usize) -> [f64; 2] {
     let mut st = LstmState::zeros(net.hidden);
     let mut se = [0.0; 2];
     let mut n = 0usize;
-    for t in 0..s.len().saturating_sub(k) {
-        net.step(net.normalise([s.heave_m[t], s.pitch_rad[t]]), &mut st);
+    for t in 0..input.len().min(truth.len()).saturating_sub(k) {
+        net.step(net.normalise(input[t]), &mut st);
         if t < net.warmup {
             continue;
         }
         let (h, p) = net.trajectory(&st);
-        se[0] += (h[k - 1] - s.heave_m[t + k]).powi(2);
-        se[1] += (p[k - 1] - s.pitch_rad[t + k]).powi(2);
+        se[0] += (h[k - 1] - truth[t + k][0]).powi(2);
+        se[1] += (p[k - 1] - truth[t + k][1]).powi(2);
         n += 1;
     }
-    let sd = [data::std(&s.heave_m), data::std(&s.pitch_rad)];
+    let col = |c: usize| truth.iter().map(|v| v[c]).collect::<Vec<_>>();
+    let sd = [data::std(&col(0)), data::std(&col(1))];
     [
         (se[0] / n.max(1) as f64).sqrt() / sd[0],
         (se[1] / n.max(1) as f64).sqrt() / sd[1],
@@ -320,14 +352,14 @@ pub fn nrmse_at(net: &StreamNet, s: &barge_motion::synth::BargeSeries, k: usize)
 
 /// Train with `cfg`; `on_epoch` sees each epoch's log (printing, benchmarks).
 pub fn train(cfg: &StreamConfig, on_epoch: impl FnMut(&EpochLog)) -> Result<StreamNet> {
-    let (recs, scale) = normalised_training();
+    let (recs, scale) = normalised_training(cfg.noisy);
     train_on(cfg, &recs, scale, on_epoch)
 }
 
 /// [`train`] on prepared records (from [`normalised_training`]; benchmarks time this part).
 pub fn train_on(
     cfg: &StreamConfig,
-    recs: &[Vec<[f32; 2]>],
+    recs: &[Vec<[f32; 4]>],
     scale: [f32; 2],
     mut on_epoch: impl FnMut(&EpochLog),
 ) -> Result<StreamNet> {
@@ -352,15 +384,31 @@ pub fn train_on(
     let len = n_rec / spr;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed.wrapping_add(0x5eed));
     let val = validation_series();
+    let val_truth: Vec<[f64; 2]> = val
+        .heave_m
+        .iter()
+        .zip(&val.pitch_rad)
+        .map(|(h, p)| [*h, *p])
+        .collect();
+    let val_input = if cfg.noisy {
+        crate::lstm::noisy_filtered(&val_truth, 3000)
+    } else {
+        val_truth.clone()
+    };
     let training = format!(
-        "{} (barge_motion synth, 2000 s at 0.1 s, pooled-std normalised); streams {}x{} samples, TBPTT {}, epochs {}, Adam lr {} x{} every {} epochs, seed {}",
+        "{} (barge_motion synth, 2000 s at 0.1 s, pooled-std normalised); streams {}x{} samples, TBPTT {}, epochs {}, Adam lr {} x{} every {} epochs, seed {}{}",
         barge_motion::sea::FIG4_PRESETS
             .iter()
             .filter(|p| p.role == barge_motion::sea::Role::Train)
             .map(|p| format!("Fig.4 #{} Hs {} m Tp {} s seed {}", p.index, p.sea.hs_m, p.sea.tp_s, p.seed))
             .collect::<Vec<_>>()
             .join("; "),
-        b, len, cfg.tbptt, cfg.epochs, cfg.lr, cfg.lr_decay, cfg.decay_every, cfg.seed
+        b, len, cfg.tbptt, cfg.epochs, cfg.lr, cfg.lr_decay, cfg.decay_every, cfg.seed,
+        if cfg.noisy {
+            "; inputs noisy + Eq. 21 low-pass filtered (sensor_filter defaults, noise seeds 1000 + record), targets clean"
+        } else {
+            ""
+        }
     );
     let mut steps = 0usize;
     let mut net = model.to_net(cfg, scale, training.clone())?;
@@ -383,10 +431,10 @@ pub fn train_on(
                     let base = offsets[ri] + s * len + p0;
                     for k in 0..t {
                         let j = base + k;
-                        xin.extend_from_slice(&r[j % n]);
+                        xin.extend_from_slice(&r[j % n][..2]);
                         for ch in 0..2 {
                             for q in 1..=m {
-                                yt.push(r[(j + q) % n][ch]);
+                                yt.push(r[(j + q) % n][2 + ch]);
                             }
                         }
                     }
@@ -418,7 +466,7 @@ pub fn train_on(
             lr,
             train_mse: sum / count.max(1) as f64,
             seconds: t0.elapsed().as_secs_f64(),
-            val_nrmse_3s: nrmse_at(&net, &val, 30),
+            val_nrmse_3s: nrmse_at(&net, &val_input, &val_truth, 30),
         };
         on_epoch(&log);
     }
