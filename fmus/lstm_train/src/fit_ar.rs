@@ -2,10 +2,22 @@
 //! `fmus/predictor_ar/resources/ar_coefficients.json`.
 
 use crate::data::{self, DT_S};
-use predictor_ar::{fit_ar, ArCoefficients};
+use predictor_ar::{fit_ar_ridge, ArCoefficients};
 
 /// Default order: chosen by the validation sweep `fit-ar --sweep` (see PREDICTORS.md).
 pub const DEFAULT_ORDER: usize = 120;
+
+/// Relative ridge of the fit (see `predictor_ar::fit_ar_ridge`): 1e-3 of the (unit) record
+/// variance, about the residual noise of the filtered measurement (sensor_filter: σ = 0.2 × std
+/// before the Eq. 21 low-pass). Measured on `predictor_ar.ssd` (noisy + filtered input, test sea,
+/// 50–600 s), nRMSE at 3 s: ridge 1e-10 (the former fit) 20.6 (diverges), 1e-4 1.009,
+/// 1e-3 0.959, 1e-2 0.943, 1e-1 0.918 (the prediction shrinks toward zero), persistence of the
+/// filtered signal 1.649.
+pub const DEFAULT_RIDGE: f64 = 1e-3;
+
+fn ridge() -> f64 {
+    DEFAULT_RIDGE
+}
 
 /// Fit both channels with order `p`; each record is scaled to unit std first.
 pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
@@ -23,7 +35,7 @@ pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
     let mut coef = [vec![], vec![]];
     for c in 0..2 {
         let refs: Vec<&[f64]> = chans[c].iter().map(|v| v.as_slice()).collect();
-        coef[c] = fit_ar(&refs, p)
+        coef[c] = fit_ar_ridge(&refs, p, ridge())
             .ok_or_else(|| anyhow::anyhow!("AR({p}) normal equations not positive definite"))?;
     }
     let [heave, pitch] = coef;
@@ -37,7 +49,9 @@ pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
             .map(|r| r.label.as_str())
             .collect::<Vec<_>>()
             .join("; ")
-            + " (barge_motion synth, 2000 s at 0.1 s, each record scaled to unit std)",
+            + &format!(
+                " (barge_motion synth, 2000 s at 0.1 s, each record scaled to unit std, relative ridge {DEFAULT_RIDGE:e})"
+            ),
         heave,
         pitch,
     })
@@ -68,7 +82,7 @@ pub fn loo_nrmse(p: usize, horizon_steps: usize) -> [f64; 2] {
                 })
                 .collect();
             let refs: Vec<&[f64]> = train.iter().map(|v| v.as_slice()).collect();
-            let Some(a) = fit_ar(&refs, p) else {
+            let Some(a) = fit_ar_ridge(&refs, p, ridge()) else {
                 return [f64::NAN; 2];
             };
             let x = get(&recs[hold]);

@@ -4,8 +4,17 @@ use nalgebra::{DMatrix, DVector};
 
 /// Fit x(t_n) ≈ Σ_{k=1..p} a_k x(t_{n−k}) by least squares over all `series` (each used from
 /// n = p on, no cross-series windows). Solved from the normal equations by Cholesky, with a
-/// relative ridge of 1e-10·trace/p for conditioning. Returns a_1..a_p (a_1 on the newest).
+/// relative ridge of 1e-10·trace/p for conditioning only. Returns a_1..a_p (a_1 on the newest).
 pub fn fit_ar(series: &[&[f64]], p: usize) -> Option<Vec<f64>> {
+    fit_ar_ridge(series, p, 1e-10)
+}
+
+/// [`fit_ar`] with a relative ridge `rel`: `rel·trace(G)/p` is added to the diagonal of the
+/// normal matrix G. For unit-variance records this is the least-squares fit one would get if
+/// the regressors carried white noise of variance `rel` (and the targets did not): it bounds
+/// the coefficients' noise gain, which an almost-unregularised high-order fit on a clean,
+/// narrow-band sea leaves huge (AR(120) on filtered noisy inputs then diverges).
+pub fn fit_ar_ridge(series: &[&[f64]], p: usize, rel: f64) -> Option<Vec<f64>> {
     let mut g = DMatrix::<f64>::zeros(p, p);
     let mut r = DVector::<f64>::zeros(p);
     let mut lag = vec![0.0; p];
@@ -27,7 +36,7 @@ pub fn fit_ar(series: &[&[f64]], p: usize) -> Option<Vec<f64>> {
             g[(j, i)] = g[(i, j)];
         }
     }
-    let ridge = 1e-10 * g.trace() / p as f64;
+    let ridge = rel * g.trace() / p as f64;
     for i in 0..p {
         g[(i, i)] += ridge;
     }

@@ -18,7 +18,7 @@ pub mod coefficients;
 pub mod fit;
 
 pub use coefficients::ArCoefficients;
-pub use fit::{fit_ar, predict_at, predict_iterated};
+pub use fit::{fit_ar, fit_ar_ridge, predict_at, predict_iterated};
 
 use fmi2_export::{InstantiateContext, ModelError};
 use predictor_common::{Config, Predictor, PredictorFmu};
