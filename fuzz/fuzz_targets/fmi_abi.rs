@@ -33,8 +33,14 @@ use std::ffi::CString;
 use std::os::raw::c_char;
 use std::ptr::{null, null_mut};
 
-const BARGE_RES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fmus/barge_motion/resources");
-const AR_RES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fmus/predictor_ar/resources");
+const BARGE_RES: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../fmus/barge_motion/resources"
+);
+const AR_RES: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../fmus/predictor_ar/resources"
+);
 
 /// `SAHC_FUZZ_SEEDS=<dir>`: write every model's generated modelDescription.xml (and the small
 /// LSTM weights file) into `<dir>` once, as seeds for the parser targets (scripts/fuzz.sh).
@@ -174,9 +180,7 @@ fn vrs_of(md: &modeldesc::ModelDescription) -> Vrs {
     for sv in &md.variables {
         match &sv.kind {
             VarKind::Real { start, .. } => v.real.push((sv.value_reference, start.unwrap_or(1.0))),
-            VarKind::Integer { start, .. } => {
-                v.int.push((sv.value_reference, start.unwrap_or(0)))
-            }
+            VarKind::Integer { start, .. } => v.int.push((sv.value_reference, start.unwrap_or(0))),
             VarKind::Boolean { .. } => v.boolean.push(sv.value_reference),
             VarKind::String { .. } => v.string.push(sv.value_reference),
         }
@@ -261,7 +265,11 @@ struct Run<'h, M: Model> {
 impl<'h, M: Model> Run<'h, M> {
     fn drain(&self) {
         for m in self.h.take() {
-            assert!(m.as_data, "message passed as a format string: {}", m.message);
+            assert!(
+                m.as_data,
+                "message passed as a format string: {}",
+                m.message
+            );
         }
         let _ = fmi2_export::log::take_orphan_messages();
     }
@@ -279,7 +287,10 @@ impl<'h, M: Model> Run<'h, M> {
                     // so the sanitizer's leak check stays meaningful.
                     let c2 = self.h.instance(false);
                     let st = unsafe { abi::free_fmu_state::<M>(c2, s) };
-                    assert!(st == fmi2OK && s.is_null(), "free_fmu_state on a fresh instance failed");
+                    assert!(
+                        st == fmi2OK && s.is_null(),
+                        "free_fmu_state on a fresh instance failed"
+                    );
                     unsafe { abi::free_instance::<M>(c2) };
                 }
             }
@@ -323,7 +334,10 @@ impl<'h, M: Model> Run<'h, M> {
             logging,
         );
         if wrong_guid || wrong_type {
-            assert!(c.is_null(), "instantiate with a wrong GUID/fmuType returned an instance");
+            assert!(
+                c.is_null(),
+                "instantiate with a wrong GUID/fmuType returned an instance"
+            );
         }
         self.c = c;
         self.t = 0.0;
@@ -407,7 +421,8 @@ impl<'h, M: Model> Run<'h, M> {
                             let mut r: Vec<u32> = v.real.iter().map(|x| x.0).collect();
                             r.push(vr(u, &[]));
                             let mut out = vec![0.0; r.len()];
-                            let all = abi::get_real::<M>(c, r.as_ptr(), r.len() - 1, out.as_mut_ptr());
+                            let all =
+                                abi::get_real::<M>(c, r.as_ptr(), r.len() - 1, out.as_mut_ptr());
                             status_ok(all);
                             abi::get_real::<M>(c, r.as_ptr(), r.len(), out.as_mut_ptr())
                         }
@@ -486,14 +501,14 @@ impl<'h, M: Model> Run<'h, M> {
                         if st == fmi2OK {
                             let bytes: Vec<u8> = b.iter().map(|&x| x as u8).collect();
                             let mut back: fmi2FMUstate = null_mut();
-                            let st2 =
-                                abi::de_serialize_fmu_state::<M>(c, b.as_ptr(), n, &mut back);
+                            let st2 = abi::de_serialize_fmu_state::<M>(c, b.as_ptr(), n, &mut back);
                             if st2 == fmi2OK {
                                 let mut n2 = 0usize;
                                 let s3 = abi::serialized_fmu_state_size::<M>(c, back, &mut n2);
                                 assert_eq!(s3, fmi2OK, "size of a deserialised state");
                                 let mut b2 = vec![0 as fmi2Byte; n2];
-                                let s4 = abi::serialize_fmu_state::<M>(c, back, b2.as_mut_ptr(), n2);
+                                let s4 =
+                                    abi::serialize_fmu_state::<M>(c, back, b2.as_mut_ptr(), n2);
                                 assert_eq!(s4, fmi2OK, "serialise a deserialised state");
                                 assert!(b2 == b, "serialise(deserialise(x)) != x");
                                 let _ = abi::free_fmu_state::<M>(c, &mut back);
@@ -506,9 +521,13 @@ impl<'h, M: Model> Run<'h, M> {
                 20 => {
                     // Deserialise fuzz bytes, or the last valid bytes with some overwritten.
                     let i = u.choose_index(3).unwrap_or(0);
-                    let mut bytes = if self.last_bytes.is_empty() || u.arbitrary::<u8>().unwrap_or(0) % 4 == 0 {
+                    let mut bytes = if self.last_bytes.is_empty()
+                        || u.arbitrary::<u8>().unwrap_or(0) % 4 == 0
+                    {
                         let n: u16 = u.arbitrary().unwrap_or(0);
-                        (0..n % 512).map(|_| u.arbitrary::<u8>().unwrap_or(0)).collect()
+                        (0..n % 512)
+                            .map(|_| u.arbitrary::<u8>().unwrap_or(0))
+                            .collect()
                     } else {
                         self.last_bytes.clone()
                     };
@@ -535,7 +554,8 @@ impl<'h, M: Model> Run<'h, M> {
                         }
                     }
                     let p = bytes.as_ptr() as *const fmi2Byte;
-                    let s = abi::de_serialize_fmu_state::<M>(c, p, bytes.len(), &mut self.states[i]);
+                    let s =
+                        abi::de_serialize_fmu_state::<M>(c, p, bytes.len(), &mut self.states[i]);
                     if s == fmi2OK && u.arbitrary::<u8>().unwrap_or(0) % 2 == 0 {
                         let s2 = abi::set_fmu_state::<M>(c, self.states[i]);
                         status_ok(s2);
@@ -596,7 +616,11 @@ impl<'h, M: Model> Run<'h, M> {
 }
 
 fn drive<M: Model>(u: &mut Unstructured, res: &str) {
-    let ctx = if res.is_empty() { Ctx::none() } else { Ctx::new(res) };
+    let ctx = if res.is_empty() {
+        Ctx::none()
+    } else {
+        Ctx::new(res)
+    };
     let h = Harness::<M>::new(&ctx);
     let v = vrs_of(&h.desc.md);
     let mut run = Run::<M> {

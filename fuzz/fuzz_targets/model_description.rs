@@ -15,7 +15,9 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(md) = modeldesc::from_xml("fuzz.xml", text) {
         let back = modeldesc::to_xml(&md);
         if let Err(e) = modeldesc::from_xml("rewritten.xml", &back) {
-            panic!("to_xml of a parsed description does not parse again: {e}\n--- rewritten:\n{back}");
+            panic!(
+                "to_xml of a parsed description does not parse again: {e}\n--- rewritten:\n{back}"
+            );
         }
     }
 });

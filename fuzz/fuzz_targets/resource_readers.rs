@@ -35,12 +35,20 @@ fn rao(data: &[u8]) {
         return;
     };
     let (lo, hi) = t.omega_range();
-    assert!(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo, "accepted ω range {lo}..{hi}");
+    assert!(
+        lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo,
+        "accepted ω range {lo}..{hi}"
+    );
     // Below, at and above the table, and mid-way in the first intervals (computed without
     // overflow: ω up to f64::MAX is a valid table entry; an early version of this check
     // overflowed on hi·1.5 itself).
     let mut ws = vec![lo * 0.5, lo, hi, (hi * 1.5).min(f64::MAX)];
-    ws.extend(t.omega_rad_s.windows(2).take(16).map(|p| p[0] + (p[1] - p[0]) * 0.5));
+    ws.extend(
+        t.omega_rad_s
+            .windows(2)
+            .take(16)
+            .map(|p| p[0] + (p[1] - p[0]) * 0.5),
+    );
     for w in ws {
         let (h, p) = (t.heave(w), t.pitch(w));
         assert!(
@@ -85,11 +93,18 @@ fn replay(data: &[u8]) {
 fn ar(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
     if let Ok(c) = ArCoefficients::from_json_str(&text, "fuzz.json") {
-        assert!(c.dt_s.is_finite() && c.dt_s > 0.0, "accepted dt_s = {}", c.dt_s);
+        assert!(
+            c.dt_s.is_finite() && c.dt_s > 0.0,
+            "accepted dt_s = {}",
+            c.dt_s
+        );
         assert!(c.order >= 1 && c.heave.len() == c.order && c.pitch.len() == c.order);
         // What the writer gives back parses again.
         let again = ArCoefficients::from_json_str(&c.to_json(), "rewritten.json");
-        assert!(again.is_ok(), "to_json of accepted coefficients does not parse: {again:?}");
+        assert!(
+            again.is_ok(),
+            "to_json of accepted coefficients does not parse: {again:?}"
+        );
     }
 }
 
@@ -99,7 +114,11 @@ fn lstm(data: &[u8]) {
     let Ok(net) = LstmNet::from_bytes(data, "fuzz.safetensors") else {
         return;
     };
-    assert!(net.dt_s.is_finite() && net.dt_s > 0.0, "accepted dt_s = {}", net.dt_s);
+    assert!(
+        net.dt_s.is_finite() && net.dt_s > 0.0,
+        "accepted dt_s = {}",
+        net.dt_s
+    );
     // The FMU sizes its sample history from `window`: it must be allocatable.
     let _h = predictor_common::history::History::new(net.window);
     let n = net.window.min(8);
