@@ -485,6 +485,30 @@ mod tests {
         StreamNet::from_file(&p).expect("shipped streaming weights")
     }
 
+    /// Same seed ⇒ bit-identical weights; another seed ⇒ different weights (tiny network, three
+    /// optimizer steps, so the test is cheap).
+    #[test]
+    fn training_is_deterministic_by_seed() {
+        let (recs, scale) = normalised_training(false);
+        let recs: Vec<Vec<[f32; 4]>> = recs.into_iter().map(|r| r[..2000].to_vec()).collect();
+        let cfg = StreamConfig {
+            hidden: 6,
+            fc: 8,
+            horizon_steps: 5,
+            streams_per_record: 2,
+            tbptt: 20,
+            epochs: 1,
+            mask_first: 5,
+            max_steps: Some(3),
+            ..StreamConfig::default()
+        };
+        let a = train_on(&cfg, &recs, scale, |_| {}).unwrap();
+        let b = train_on(&cfg, &recs, scale, |_| {}).unwrap();
+        assert_eq!(a, b);
+        let c = train_on(&StreamConfig { seed: 2, ..cfg }, &recs, scale, |_| {}).unwrap();
+        assert_ne!(a.w_hh, c.w_hh);
+    }
+
     /// The FMU's hand-written f32 step + head gives the numbers of the candle forward pass
     /// used in training, over 600 samples of the test record (state carried across six
     /// 100-step chunks on the candle side).
