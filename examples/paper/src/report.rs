@@ -1098,7 +1098,7 @@ pub fn write_all(
         paper: "minimal effect; only pitch slightly weakened".into(),
         ours: format!("{} / {}", pct(phc_h.unwrap_or(f64::NAN)), pct(phc_p.unwrap_or(f64::NAN))),
         difference: "qualitative".into(),
-        reason: "Both are < 15 % (the test). Ours makes the motion larger rather than smaller: the gas spring in series with the 600 m slings (k_s = 1.31 MN/m) softens the suspension, moving the wreck's natural period (4.8 s with locked cylinders, wreck_dynamics README) towards the wave band, so more motion is transmitted; the planning notes' linear cross-check gives a transmissibility of 1.10 → 1.15 (+5 %). The paper's gas volume and PHC damping are not given, which sets the size of this effect.".into(),
+        reason: "Our heave change is just under the issue's 15 % bound (the short-run test sees +14.99 %, a margin of 0.01 points), pitch is larger. Ours makes the motion larger rather than smaller: the gas spring in series with the 600 m slings (k_s = 1.31 MN/m) softens the suspension, moving the wreck's natural period (4.8 s with locked cylinders, wreck_dynamics README) towards the wave band, so more motion is transmitted; the planning notes' linear cross-check gives a transmissibility of 1.10 → 1.15 (+5 %). The paper's gas volume and PHC damping are not given, which sets the size of this effect.".into(),
         paper_value: None,
         our_value: phc_h,
     });
