@@ -19,12 +19,14 @@ pub mod net;
 pub use net::{LstmState, StreamNet, WeightsError};
 
 use fmi2_export::{InstantiateContext, ModelError};
-use predictor_common::{Config, Predictor, PredictorFmu};
+use predictor_common::{Config, ParamSpec, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// Weights file inside the FMU's `resources/`.
+/// Weights file inside the FMU's `resources/` (trained on clean inputs; `weights` = 0).
 pub const WEIGHTS_FILE: &str = "lstm_stream.safetensors";
+/// Optional weights trained on noisy + Eq. 21 low-pass filtered inputs (`weights` = 1).
+pub const NOISY_WEIGHTS_FILE: &str = "lstm_stream_noisy.safetensors";
 
 /// Linear interpolation of a trajectory `traj[k]` at (k+1)·dt, with `current` at 0.
 pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
@@ -46,8 +48,10 @@ pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64
 /// The streaming LSTM predictor: shared read-only weights plus the carried state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LstmStream {
-    /// Read-only weights, shared between FMU state copies.
+    /// Read-only weights in use, shared between FMU state copies.
     pub net: Arc<StreamNet>,
+    /// The two weight sets (`weights` parameter 0 and 1; 1 is optional).
+    pub sets: [Option<Arc<StreamNet>>; 2],
     /// LSTM state after the last sample.
     pub state: LstmState,
 }
@@ -62,7 +66,11 @@ impl LstmStream {
     /// A predictor at h = c = 0.
     pub fn new(net: Arc<StreamNet>) -> Self {
         let state = LstmState::zeros(net.hidden);
-        LstmStream { net, state }
+        LstmStream {
+            sets: [Some(net.clone()), None],
+            net,
+            state,
+        }
     }
 
     /// Feed one SI sample `[heave_m, pitch_rad]` (one LSTM step).
@@ -88,10 +96,42 @@ impl Predictor for LstmStream {
                 "predictor_lstm_stream: no resource directory given; {WEIGHTS_FILE} is needed"
             ))
         })?;
-        Self::from_file(&dir.join(WEIGHTS_FILE))
+        let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
+        let noisy = dir.join(NOISY_WEIGHTS_FILE);
+        if noisy.exists() {
+            let net = StreamNet::from_file(&noisy).map_err(|e| ModelError::Error(e.to_string()))?;
+            p.sets[1] = Some(Arc::new(net));
+        }
+        Ok(p)
+    }
+
+    fn extra_parameters() -> Vec<ParamSpec> {
+        vec![ParamSpec {
+            name: "weights",
+            unit: "",
+            start: 0.0,
+            min: 0.0,
+            max: 1.0,
+            description: "Weight set: 0 = trained on clean inputs (resources/lstm_stream.safetensors), 1 = trained on noisy + Eq. 21 low-pass filtered inputs (resources/lstm_stream_noisy.safetensors)",
+        }]
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        let w = cfg.extra.first().copied().unwrap_or(0.0);
+        let idx = if w == 0.0 {
+            0
+        } else if w == 1.0 {
+            1
+        } else {
+            return Err(ModelError::Error(format!(
+                "weights: expected 0 (clean-trained) or 1 (noisy-trained), found {w}"
+            )));
+        };
+        self.net = self.sets[idx].clone().ok_or_else(|| {
+            ModelError::Error(format!(
+                "weights: 1 selects resources/{NOISY_WEIGHTS_FILE}, which this FMU does not have"
+            ))
+        })?;
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the streaming LSTM was trained at {} s, found {} s",
@@ -319,6 +359,41 @@ mod tests {
             &[(vr::SAMPLE_PERIOD, 0.05)],
         ) {
             Err(ModelError::Error(m)) => assert!(m.contains("sample_period"), "{m}"),
+            other => panic!("accepted: {:?}", other.map(|_| ())),
+        }
+    }
+
+    /// `weights` = 1 selects the noisy-trained set (different predictions), 0.5 is an error
+    /// naming the parameter.
+    #[test]
+    fn weights_parameter_selects_the_set() {
+        let w = vr::FIRST_EXTRA;
+        let run = |sel: f64| {
+            let (mut m, mut v) = predictor_common::testing::instantiate::<LstmStream>(
+                Some(&resources()),
+                2.0,
+                &[(w, sel)],
+            )
+            .unwrap();
+            for k in 0..300 {
+                let t = k as f64 * 0.1;
+                let x = predictor_common::testing::test_motion(t);
+                v.set_real(vr::HEAVE, x[0]);
+                v.set_real(vr::PITCH, x[1]);
+                m.do_step(&mut v, t, 0.1, &mut NoLog).unwrap();
+            }
+            (v.real(vr::HEAVE_PRED), m.predictor.net.training.clone())
+        };
+        let (a, ta) = run(0.0);
+        let (b, tb) = run(1.0);
+        assert_ne!(a, b);
+        assert!(!ta.contains("noisy") && tb.contains("noisy"), "{ta} / {tb}");
+        match predictor_common::testing::instantiate::<LstmStream>(
+            Some(&resources()),
+            2.0,
+            &[(w, 0.5)],
+        ) {
+            Err(ModelError::Error(m)) => assert!(m.contains("weights"), "{m}"),
             other => panic!("accepted: {:?}", other.map(|_| ())),
         }
     }
