@@ -12,6 +12,10 @@
 //! the weights file, 25 s by default, like the windowed network's window); before that the
 //! state is already being updated but the outputs pass the input through. (h, c) are part of
 //! the FMU state (get/set/serialise).
+//!
+//! Extra parameter `weights` (vr 6): 0 selects [`WEIGHTS_FILE`] (trained on clean inputs), 1
+//! selects [`NOISY_WEIGHTS_FILE`] (trained on noisy + Eq. 21 low-pass filtered inputs against
+//! clean targets), any other value is an error at initialization.
 #![deny(unsafe_code)]
 
 pub mod net;
