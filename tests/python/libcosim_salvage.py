@@ -3,7 +3,7 @@ same OSP file, same FMUs, same base step; compare the recorded series.
 
 Usage:
     libcosim_salvage.py <fmu-dir> <sahc-master> [--stop 120] [--settle 60]
-        [--predictor predictor_ar] [--rtol 1e-9] [--loop-rtol 1e-4] [--keep DIR]
+        [--predictor predictor_ar] [--rtol 1e-9] [--loop-rtol 5e-3] [--keep DIR]
 
 <fmu-dir> holds the packaged FMUs (`cargo xtask package`), <sahc-master> is the master's
 binary. The system is examples/salvage/OspSystemStructure.xml (sensor and predictor at 0.1 s,
@@ -21,13 +21,19 @@ own step. The master's Jacobi follows the same convention (orchestrator/src/algo
 Criteria:
   * feed-forward chain (barge -> sensor (0.1 s) -> predictor (0.1 s)), over the whole run:
     max abs difference <= rtol * max |x| (rounding only; this checks the multi-rate timing);
-  * mechanical loop (sahc_i, slings, wreck), over [settle, stop]: <= loop-rtol * max |x|.
+  * mechanical loop (sahc_i, slings, wreck), over [settle, stop]: <= loop-rtol * max |x| and
+    <= 1/5 of Gauss-Seidel's difference from libcosim (so the test still tells the two
+    exchange conventions apart).
     The two importers start the loop from different inputs: the libcosim build in libcosimpy
     0.0.6 hands the slings' *start* outputs (sling tension 5.61 MN, force 0) to the cylinders
     and the wreck for the first step, where the master transfers the values the slings compute
     after initialization (6.53 MN); the difference is a damped initial transient (in the
     reference run it falls from 2e-3 to 2e-5 of the amplitude between the first 10 s and
     60-120 s), whereas Gauss-Seidel, run for contrast, stays at ~1e-2 of the amplitude.
+    With the ridge-regularised AR predictor the cylinders compensate instead of sitting on their
+    valve limits, the loop is less damped and the transient decays more slowly (measured: wreck
+    heave 1.55e-3 of the amplitude over 60-120 s, 1.24e-4 over 200-300 s; Gauss-Seidel 4.7e-2
+    and 5.1e-2), hence loop-rtol 5e-3 on the default 120 s run.
 Prints a table (variable, window, max |x|, max abs diff, relative, Gauss-Seidel's relative)
 and exits 1 if a criterion fails, 2 on a usage or setup error. No network, no pytest.
 """
@@ -176,7 +182,7 @@ def main():
     settle = float(opt(args, "--settle", "60"))
     predictor = opt(args, "--predictor", "predictor_ar")
     rtol = float(opt(args, "--rtol", "1e-9"))
-    loop_rtol = float(opt(args, "--loop-rtol", "1e-4"))
+    loop_rtol = float(opt(args, "--loop-rtol", "5e-3"))
     keep = opt(args, "--keep", None)
     if not 0 <= settle < stop:
         print(f"libcosim_salvage: --settle {settle} must lie in [0, stop = {stop})")
@@ -209,6 +215,8 @@ def main():
             rel = diff / scale if scale > 0 else diff
             grel = gdiff / gscale if gscale > 0 else gdiff
             bad = not (diff <= bound * max(scale, 1e-300))
+            if j >= FEED_FORWARD:
+                bad = bad or not (rel <= 0.2 * grel)
             failed += bad
             window = f"{t_from:g}-{stop:g}"
             print(f"{'FAIL ' if bad else ''}{inst + '.' + var:26} {window:>12} {scale:11.5g} "
