@@ -37,6 +37,7 @@ stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" t
 MASTER="$(target_dir)/release/sahc-master"
 stage "sahc-master binary" cargo build --release -p orchestrator --bin sahc-master
 stage "libcosim vs sahc-master Jacobi (salvage OSP, 120 s)" "$VENV/bin/python" tests/python/libcosim_salvage.py "$FMU_DIR" "$MASTER"
+stage "fuzz smoke (cargo-fuzz, every target 15 s + committed regressions)" env SMOKE_SECONDS=15 ./scripts/fuzz.sh smoke
 stage "third-party FMUs (pythonfmu) in sahc-master vs fmpy/libcosim" "$VENV/bin/python" tests/python/check_thirdparty.py --master "$MASTER"
 report
 echo "FMUs: $FMU_DIR"
