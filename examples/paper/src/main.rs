@@ -33,10 +33,10 @@ struct Cli {
     #[arg(long, default_value_t = 1)]
     seeds: i64,
     /// Analysed length of the headline cases (Figs. 13, 15, swap) [s] (the paper: 2000).
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 600.0)]
     headline: f64,
     /// Analysed length of the sweep cases (Fig. 12, horizon sweeps, estimators, seas) [s].
-    #[arg(long, default_value_t = 250.0)]
+    #[arg(long, default_value_t = 200.0)]
     sweep: f64,
     /// Warm-up before the statistics [s].
     #[arg(long, default_value_t = 50.0)]

@@ -15,12 +15,14 @@ pub const DEFAULT_ORDER: usize = 120;
 /// filtered signal 1.649.
 pub const DEFAULT_RIDGE: f64 = 1e-3;
 
-fn ridge() -> f64 {
-    DEFAULT_RIDGE
+/// Fit both channels with order `p` and the default ridge.
+pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
+    fit_with_ridge(p, DEFAULT_RIDGE)
 }
 
-/// Fit both channels with order `p`; each record is scaled to unit std first.
-pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
+/// Fit both channels with order `p` and relative ridge `rel`; each record is scaled to unit
+/// std first.
+pub fn fit_with_ridge(p: usize, rel: f64) -> anyhow::Result<ArCoefficients> {
     let recs = data::training();
     let mut chans: [Vec<Vec<f64>>; 2] = [vec![], vec![]];
     for r in &recs {
@@ -35,7 +37,7 @@ pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
     let mut coef = [vec![], vec![]];
     for c in 0..2 {
         let refs: Vec<&[f64]> = chans[c].iter().map(|v| v.as_slice()).collect();
-        coef[c] = fit_ar_ridge(&refs, p, ridge())
+        coef[c] = fit_ar_ridge(&refs, p, rel)
             .ok_or_else(|| anyhow::anyhow!("AR({p}) normal equations not positive definite"))?;
     }
     let [heave, pitch] = coef;
@@ -50,7 +52,7 @@ pub fn fit(p: usize) -> anyhow::Result<ArCoefficients> {
             .collect::<Vec<_>>()
             .join("; ")
             + &format!(
-                " (barge_motion synth, 2000 s at 0.1 s, each record scaled to unit std, relative ridge {DEFAULT_RIDGE:e})"
+                " (barge_motion synth, 2000 s at 0.1 s, each record scaled to unit std, relative ridge {rel:e})"
             ),
         heave,
         pitch,
@@ -82,7 +84,7 @@ pub fn loo_nrmse(p: usize, horizon_steps: usize) -> [f64; 2] {
                 })
                 .collect();
             let refs: Vec<&[f64]> = train.iter().map(|v| v.as_slice()).collect();
-            let Some(a) = fit_ar_ridge(&refs, p, ridge()) else {
+            let Some(a) = fit_ar_ridge(&refs, p, DEFAULT_RIDGE) else {
                 return [f64::NAN; 2];
             };
             let x = get(&recs[hold]);
