@@ -28,6 +28,7 @@
 pub mod contract;
 pub mod history;
 pub mod testing;
+pub mod weights;
 
 pub use contract::*;
 pub use history::History;

@@ -18,27 +18,16 @@
 //! Gate order in the 4H rows: i, f, g, o. Weights are held as f32 (F16 widened exactly);
 //! dot products accumulate in f64.
 
-use safetensors::{Dtype, SafeTensors};
+use predictor_common::weights::WeightsFile;
+use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::path::Path;
 
+pub use predictor_common::weights::{WeightsError, MAX_SIZE};
+
 /// Format tag in the metadata.
 pub const FORMAT: &str = "predictor_lstm/1";
-
-/// Largest `hidden`, `fc`, `window` and `horizon_steps` a weights file may declare.
-pub const MAX_SIZE: usize = 1 << 20;
-
-/// A weights file problem, with the file and what was expected.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WeightsError(pub String);
-
-impl std::fmt::Display for WeightsError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-impl std::error::Error for WeightsError {}
 
 /// The network and its metadata.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,122 +56,24 @@ pub struct LstmNet {
 /// (name, shape, data) of one tensor.
 pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
 
-fn meta_usize(
-    meta: &HashMap<String, String>,
-    key: &str,
-    file: &str,
-) -> Result<usize, WeightsError> {
-    let v = meta
-        .get(key)
-        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?;
-    v.parse().map_err(|_| {
-        WeightsError(format!(
-            "{file}: metadata '{key}': expected an unsigned integer, found {v:?}"
-        ))
-    })
-}
-
 impl LstmNet {
     /// Read and validate a weights file.
     pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))?;
+        let bytes = predictor_common::weights::read(path)?;
         Self::from_bytes(&bytes, &path.display().to_string())
     }
 
     /// Parse and validate; `file` names the source in messages.
     pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
-        let st = SafeTensors::deserialize(bytes).map_err(|e| {
-            WeightsError(format!(
-                "{file}: not a valid safetensors file (truncated?): {e}"
-            ))
-        })?;
-        let (_, md) = SafeTensors::read_metadata(bytes)
-            .map_err(|e| WeightsError(format!("{file}: not a valid safetensors file: {e}")))?;
-        let meta = md.metadata().clone().unwrap_or_default();
-        match meta.get("format") {
-            Some(f) if f == FORMAT => {}
-            other => {
-                return Err(WeightsError(format!(
-                    "{file}: metadata 'format': expected \"{FORMAT}\", found {other:?}"
-                )))
-            }
-        }
-        let hidden = meta_usize(&meta, "hidden", file)?;
-        let fc = meta_usize(&meta, "fc", file)?;
-        let window = meta_usize(&meta, "window", file)?;
-        let horizon_steps = meta_usize(&meta, "horizon_steps", file)?;
-        let dt_s: f64 = meta
-            .get("dt_s")
-            .and_then(|s| s.parse().ok())
-            .filter(|d: &f64| *d > 0.0 && d.is_finite())
-            .ok_or_else(|| {
-                WeightsError(format!(
-                    "{file}: metadata 'dt_s': expected a finite positive number"
-                ))
-            })?;
-        if hidden == 0 || fc == 0 || window == 0 || horizon_steps == 0 {
-            return Err(WeightsError(format!(
-                "{file}: hidden, fc, window, horizon_steps must be >= 1"
-            )));
-        }
-        // Bounded before any size arithmetic or allocation (4·hidden overflowed, and the FMU's
-        // history buffer is allocated from `window`): found writing the resource_readers fuzz target.
-        for (key, v) in [
-            ("hidden", hidden),
-            ("fc", fc),
-            ("window", window),
-            ("horizon_steps", horizon_steps),
-        ] {
-            if v > MAX_SIZE {
-                return Err(WeightsError(format!(
-                    "{file}: metadata '{key}': expected at most {MAX_SIZE}, found {v}"
-                )));
-            }
-        }
-        let get = |name: &str, shape: &[usize]| -> Result<Vec<f32>, WeightsError> {
-            let t = st.tensor(name).map_err(|_| {
-                WeightsError(format!(
-                    "{file}: tensor '{name}' missing (expected shape {shape:?})"
-                ))
-            })?;
-            if t.shape() != shape {
-                return Err(WeightsError(format!(
-                    "{file}: tensor '{name}': expected shape {shape:?}, found {:?}",
-                    t.shape()
-                )));
-            }
-            let v: Vec<f32> = match t.dtype() {
-                Dtype::F32 => t
-                    .data()
-                    .chunks_exact(4)
-                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect(),
-                Dtype::F16 => t
-                    .data()
-                    .chunks_exact(2)
-                    .map(|b| f16_to_f32(u16::from_le_bytes([b[0], b[1]])))
-                    .collect(),
-                other => {
-                    return Err(WeightsError(format!(
-                        "{file}: tensor '{name}': expected dtype F16 or F32, found {other:?}"
-                    )))
-                }
-            };
-            if v.iter().any(|x| !x.is_finite()) {
-                return Err(WeightsError(format!(
-                    "{file}: tensor '{name}': non-finite values"
-                )));
-            }
-            Ok(v)
-        };
+        let w = WeightsFile::parse(bytes, file, FORMAT)?;
+        let dt_s = w.dt_s()?;
+        let hidden = w.size("hidden")?;
+        let fc = w.size("fc")?;
+        let window = w.size("window")?;
+        let horizon_steps = w.size("horizon_steps")?;
+        let get = |name: &str, shape: &[usize]| w.tensor(name, shape);
         let (h4, m2) = (4 * hidden, 2 * horizon_steps);
-        let scale = get("norm.scale", &[2])?;
-        if !(scale[0] > 0.0 && scale[1] > 0.0) {
-            return Err(WeightsError(format!(
-                "{file}: tensor 'norm.scale': expected positive values, found {scale:?}"
-            )));
-        }
+        let scale = w.scale()?;
         Ok(LstmNet {
             hidden,
             fc,
@@ -190,8 +81,8 @@ impl LstmNet {
             horizon_steps,
             dt_s,
             scale: [scale[0] as f64, scale[1] as f64],
-            trained_by: meta.get("trained_by").cloned().unwrap_or_default(),
-            training: meta.get("training").cloned().unwrap_or_default(),
+            trained_by: w.text("trained_by"),
+            training: w.text("training"),
             w_ih: get("lstm.weight_ih_l0", &[h4, 2])?,
             w_hh: get("lstm.weight_hh_l0", &[h4, hidden])?,
             b_ih: get("lstm.bias_ih_l0", &[h4])?,
@@ -371,64 +262,15 @@ pub fn serialize(
         .map_err(|e| WeightsError(format!("serialise: {e}")))
 }
 
-/// IEEE 754 binary16 bits to f32 (exact: every f16 value is an f32 value).
+/// IEEE 754 binary16 bits to f32 (exact: every f16 value is an f32 value); the `half` crate.
 pub fn f16_to_f32(bits: u16) -> f32 {
-    let sign = ((bits >> 15) as u32) << 31;
-    let exp = ((bits >> 10) & 0x1f) as u32;
-    let man = (bits & 0x3ff) as u32;
-    let v = match (exp, man) {
-        (0, 0) => sign,
-        // Subnormal: man * 2^-24.
-        (0, m) => {
-            let v = m as f32 * f32::powi(2.0, -24);
-            return if sign != 0 { -v } else { v };
-        }
-        (0x1f, 0) => sign | 0x7f80_0000,
-        (0x1f, m) => sign | 0x7fc0_0000 | (m << 13),
-        (e, m) => sign | ((e + 127 - 15) << 23) | (m << 13),
-    };
-    f32::from_bits(v)
+    half::f16::from_bits(bits).to_f32()
 }
 
-/// f32 to IEEE 754 binary16 bits, rounded to nearest, ties to even (overflow to infinity).
+/// f32 to IEEE 754 binary16 bits, rounded to nearest, ties to even (overflow to infinity);
+/// the `half` crate.
 pub fn f32_to_f16(x: f32) -> u16 {
-    let b = x.to_bits();
-    let sign = ((b >> 16) & 0x8000) as u16;
-    let exp = ((b >> 23) & 0xff) as i32;
-    let man = b & 0x7f_ffff;
-    if exp == 0xff {
-        return sign | 0x7c00 | if man != 0 { 0x200 } else { 0 };
-    }
-    let e = exp - 127 + 15;
-    if e >= 0x1f {
-        return sign | 0x7c00;
-    }
-    if e <= 0 {
-        // Subnormal or zero in f16: value = m * 2^-24 with m = round(|x| * 2^24).
-        if e < -10 {
-            return sign;
-        }
-        let full = man | 0x80_0000; // 24-bit significand, value = full * 2^(exp-127-23)
-        let shift = (14 - e) as u32; // bits to drop to reach units of 2^-24
-        let q = full >> shift;
-        let rem = full & ((1 << shift) - 1);
-        let half = 1 << (shift - 1);
-        let q = if rem > half || (rem == half && q & 1 == 1) {
-            q + 1
-        } else {
-            q
-        };
-        return sign | q as u16;
-    }
-    let q = ((e as u32) << 10) | (man >> 13);
-    let rem = man & 0x1fff;
-    let q = if rem > 0x1000 || (rem == 0x1000 && q & 1 == 1) {
-        q + 1
-    } else {
-        q
-    };
-    // A carry into the exponent is correct rounding (up to infinity at the top).
-    sign | q as u16
+    half::f16::from_f32(x).to_bits()
 }
 
 #[cfg(test)]

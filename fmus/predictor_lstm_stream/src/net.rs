@@ -25,24 +25,16 @@
 //! (F), `horizon_steps` (m), `warmup` (samples before `ready`), `dt_s`, and free text
 //! `trained_by`, `training`. Arithmetic is f32 throughout (dot products in 8 partial sums).
 
-use safetensors::{Dtype, SafeTensors};
+use predictor_common::weights::WeightsFile;
+use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
+
+pub use predictor_common::weights::WeightsError;
 use std::collections::HashMap;
 use std::path::Path;
 
 /// Format tag in the metadata.
 pub const FORMAT: &str = "predictor_lstm_stream/1";
-
-/// A weights-file problem, naming the file and what was expected.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WeightsError(pub String);
-
-impl std::fmt::Display for WeightsError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-impl std::error::Error for WeightsError {}
 
 /// The streaming network and its metadata (read-only once loaded).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -133,106 +125,24 @@ fn dense(w: &[f32], b: &[f32], x: &[f32], relu: bool, out: &mut Vec<f32>) {
     }));
 }
 
-fn meta_usize(
-    meta: &HashMap<String, String>,
-    key: &str,
-    file: &str,
-) -> Result<usize, WeightsError> {
-    let v = meta
-        .get(key)
-        .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?;
-    v.parse().map_err(|_| {
-        WeightsError(format!(
-            "{file}: metadata '{key}': expected an unsigned integer, found {v:?}"
-        ))
-    })
-}
-
 impl StreamNet {
     /// Read and validate a weights file.
     pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))?;
+        let bytes = predictor_common::weights::read(path)?;
         Self::from_bytes(&bytes, &path.display().to_string())
     }
 
     /// Parse and validate; `file` names the source in messages.
     pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
-        let st = SafeTensors::deserialize(bytes).map_err(|e| {
-            WeightsError(format!(
-                "{file}: not a valid safetensors file (truncated?): {e}"
-            ))
-        })?;
-        let (_, md) = SafeTensors::read_metadata(bytes)
-            .map_err(|e| WeightsError(format!("{file}: not a valid safetensors file: {e}")))?;
-        let meta = md.metadata().clone().unwrap_or_default();
-        match meta.get("format") {
-            Some(f) if f == FORMAT => {}
-            other => {
-                return Err(WeightsError(format!(
-                    "{file}: metadata 'format': expected \"{FORMAT}\", found {other:?}"
-                )))
-            }
-        }
-        let hidden = meta_usize(&meta, "hidden", file)?;
-        let fc = meta_usize(&meta, "fc", file)?;
-        let horizon_steps = meta_usize(&meta, "horizon_steps", file)?;
-        let warmup = meta_usize(&meta, "warmup", file)?;
-        let dt_s: f64 = meta
-            .get("dt_s")
-            .and_then(|s| s.parse().ok())
-            .filter(|d: &f64| d.is_finite() && *d > 0.0)
-            .ok_or_else(|| {
-                WeightsError(format!(
-                    "{file}: metadata 'dt_s': expected a positive number"
-                ))
-            })?;
-        if hidden == 0 || fc == 0 || horizon_steps == 0 || warmup == 0 {
-            return Err(WeightsError(format!(
-                "{file}: metadata hidden, fc, horizon_steps, warmup: expected >= 1, found {hidden}, {fc}, {horizon_steps}, {warmup}"
-            )));
-        }
-        let get = |name: &str, shape: &[usize]| -> Result<Vec<f32>, WeightsError> {
-            let t = st.tensor(name).map_err(|_| {
-                WeightsError(format!(
-                    "{file}: tensor '{name}' missing (expected shape {shape:?})"
-                ))
-            })?;
-            if t.dtype() != Dtype::F32 {
-                return Err(WeightsError(format!(
-                    "{file}: tensor '{name}': expected dtype F32, found {:?}",
-                    t.dtype()
-                )));
-            }
-            if t.shape() != shape {
-                return Err(WeightsError(format!(
-                    "{file}: tensor '{name}': expected shape {shape:?}, found {:?}",
-                    t.shape()
-                )));
-            }
-            let v: Vec<f32> = t
-                .data()
-                .chunks_exact(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                .collect();
-            if v.len() != shape.iter().product::<usize>() || v.iter().any(|x| !x.is_finite()) {
-                return Err(WeightsError(format!(
-                    "{file}: tensor '{name}': expected {} finite values",
-                    shape.iter().product::<usize>()
-                )));
-            }
-            Ok(v)
-        };
+        let w = WeightsFile::parse(bytes, file, FORMAT)?;
+        let dt_s = w.dt_s()?;
+        let hidden = w.size("hidden")?;
+        let fc = w.size("fc")?;
+        let horizon_steps = w.size("horizon_steps")?;
+        let warmup = w.size("warmup")?;
+        let get = |name: &str, shape: &[usize]| w.tensor(name, shape);
         let (h4, m2) = (4 * hidden, 2 * horizon_steps);
-        let scale = get("norm.scale", &[2])?;
-        let scale = match scale.as_slice() {
-            [a, b] if *a > 0.0 && *b > 0.0 => [*a, *b],
-            _ => {
-                return Err(WeightsError(format!(
-                    "{file}: tensor 'norm.scale': expected two positive values, found {scale:?}"
-                )))
-            }
-        };
+        let scale = w.scale()?;
         Ok(StreamNet {
             hidden,
             fc,
@@ -240,8 +150,8 @@ impl StreamNet {
             warmup,
             dt_s,
             scale,
-            trained_by: meta.get("trained_by").cloned().unwrap_or_default(),
-            training: meta.get("training").cloned().unwrap_or_default(),
+            trained_by: w.text("trained_by"),
+            training: w.text("training"),
             w_ih: get("lstm.weight_ih_l0", &[h4, 2])?,
             w_hh: get("lstm.weight_hh_l0", &[h4, hidden])?,
             b_ih: get("lstm.bias_ih_l0", &[h4])?,

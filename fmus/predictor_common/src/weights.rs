@@ -1,0 +1,225 @@
+//! Reading a predictor's safetensors weights file: the checks every network predictor needs
+//! (file readable, header valid, `format` tag, bounded sizes, finite `dt_s`, tensor present with
+//! the expected shape and dtype, finite values), each error naming the file, the metadata key
+//! or tensor, and what was expected. Shared by `predictor_lstm` and `predictor_lstm_stream`.
+//!
+//! Tensors may be F32 or F16 (widened exactly, via the `half` crate); values are returned as
+//! f32.
+
+use safetensors::{Dtype, SafeTensors};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Largest size (`hidden`, `fc`, `window`, `horizon_steps`, ...) a weights file may declare:
+/// bounded before any size arithmetic or allocation (an unbounded `hidden` overflowed
+/// `4 * hidden`, found by the resource_readers fuzz target).
+pub const MAX_SIZE: usize = 1 << 20;
+
+/// A weights file problem, with the file and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightsError(pub String);
+
+impl std::fmt::Display for WeightsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for WeightsError {}
+
+/// Read a whole weights file; the error names the path.
+pub fn read(path: &Path) -> Result<Vec<u8>, WeightsError> {
+    std::fs::read(path).map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))
+}
+
+/// A parsed safetensors file whose `format` tag has been checked.
+pub struct WeightsFile<'a> {
+    st: SafeTensors<'a>,
+    meta: HashMap<String, String>,
+    file: String,
+}
+
+impl<'a> WeightsFile<'a> {
+    /// Parse `bytes` (`file` names the source in messages) and check `format` == `format`.
+    pub fn parse(bytes: &'a [u8], file: &str, format: &str) -> Result<Self, WeightsError> {
+        let st = SafeTensors::deserialize(bytes).map_err(|e| {
+            WeightsError(format!(
+                "{file}: not a valid safetensors file (truncated?): {e}"
+            ))
+        })?;
+        let (_, md) = SafeTensors::read_metadata(bytes)
+            .map_err(|e| WeightsError(format!("{file}: not a valid safetensors file: {e}")))?;
+        let meta = md.metadata().clone().unwrap_or_default();
+        match meta.get("format") {
+            Some(f) if f == format => {}
+            other => {
+                return Err(WeightsError(format!(
+                    "{file}: metadata 'format': expected \"{format}\", found {other:?}"
+                )))
+            }
+        }
+        Ok(WeightsFile {
+            st,
+            meta,
+            file: file.to_string(),
+        })
+    }
+
+    /// A size from the metadata: an unsigned integer in 1..=[`MAX_SIZE`].
+    pub fn size(&self, key: &str) -> Result<usize, WeightsError> {
+        let file = &self.file;
+        let v = self
+            .meta
+            .get(key)
+            .ok_or_else(|| WeightsError(format!("{file}: metadata '{key}' missing")))?;
+        let n: usize = v.parse().map_err(|_| {
+            WeightsError(format!(
+                "{file}: metadata '{key}': expected an unsigned integer, found {v:?}"
+            ))
+        })?;
+        if n == 0 {
+            return Err(WeightsError(format!(
+                "{file}: metadata '{key}': expected >= 1, found 0"
+            )));
+        }
+        if n > MAX_SIZE {
+            return Err(WeightsError(format!(
+                "{file}: metadata '{key}': expected at most {MAX_SIZE}, found {n}"
+            )));
+        }
+        Ok(n)
+    }
+
+    /// `dt_s` from the metadata: a finite positive number [s].
+    pub fn dt_s(&self) -> Result<f64, WeightsError> {
+        self.meta
+            .get("dt_s")
+            .and_then(|s| s.parse().ok())
+            .filter(|d: &f64| d.is_finite() && *d > 0.0)
+            .ok_or_else(|| {
+                WeightsError(format!(
+                    "{}: metadata 'dt_s': expected a finite positive number",
+                    self.file
+                ))
+            })
+    }
+
+    /// A free-text metadata entry ("" when absent).
+    pub fn text(&self, key: &str) -> String {
+        self.meta.get(key).cloned().unwrap_or_default()
+    }
+
+    /// Tensor `name` with exactly `shape`, F32 or F16, all values finite.
+    pub fn tensor(&self, name: &str, shape: &[usize]) -> Result<Vec<f32>, WeightsError> {
+        let file = &self.file;
+        let t = self.st.tensor(name).map_err(|_| {
+            WeightsError(format!(
+                "{file}: tensor '{name}' missing (expected shape {shape:?})"
+            ))
+        })?;
+        if t.shape() != shape {
+            return Err(WeightsError(format!(
+                "{file}: tensor '{name}': expected shape {shape:?}, found {:?}",
+                t.shape()
+            )));
+        }
+        let v: Vec<f32> = match t.dtype() {
+            Dtype::F32 => t
+                .data()
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect(),
+            Dtype::F16 => t
+                .data()
+                .chunks_exact(2)
+                .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
+                .collect(),
+            other => {
+                return Err(WeightsError(format!(
+                    "{file}: tensor '{name}': expected dtype F16 or F32, found {other:?}"
+                )))
+            }
+        };
+        let n: usize = shape.iter().product();
+        if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+            return Err(WeightsError(format!(
+                "{file}: tensor '{name}': expected {n} finite values"
+            )));
+        }
+        Ok(v)
+    }
+
+    /// `norm.scale`: the two positive input/output divisors (heave [m], pitch [rad]).
+    pub fn scale(&self) -> Result<[f32; 2], WeightsError> {
+        match self.tensor("norm.scale", &[2])?.as_slice() {
+            [a, b] if *a > 0.0 && *b > 0.0 => Ok([*a, *b]),
+            other => Err(WeightsError(format!(
+                "{}: tensor 'norm.scale': expected two positive values, found {other:?}",
+                self.file
+            ))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(meta: &str, tensors: &[(&str, &str, &[usize], Vec<u8>)]) -> Vec<u8> {
+        let mut header = format!("{{\"__metadata__\":{{{meta}}}");
+        let mut data = Vec::new();
+        for (name, dtype, shape, bytes) in tensors {
+            let (a, b) = (data.len(), data.len() + bytes.len());
+            header += &format!(
+                ",\"{name}\":{{\"dtype\":\"{dtype}\",\"shape\":{shape:?},\"data_offsets\":[{a},{b}]}}"
+            );
+            data.extend_from_slice(bytes);
+        }
+        header.push('}');
+        while header.len() % 8 != 0 {
+            header.push(' ');
+        }
+        let mut out = (header.len() as u64).to_le_bytes().to_vec();
+        out.extend_from_slice(header.as_bytes());
+        out.extend_from_slice(&data);
+        out
+    }
+
+    #[test]
+    fn reads_f32_and_f16_and_names_every_problem() {
+        let f32s: Vec<u8> = [1.5f32, -2.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let f16s: Vec<u8> = [1.5f32, -2.0]
+            .iter()
+            .flat_map(|v| half::f16::from_f32(*v).to_le_bytes())
+            .collect();
+        let b = file(
+            "\"format\":\"x/1\",\"hidden\":\"3\",\"dt_s\":\"0.1\",\"zero\":\"0\",\"big\":\"2097152\"",
+            &[
+                ("a", "F32", &[2], f32s.clone()),
+                ("h", "F16", &[2], f16s),
+                ("i", "I32", &[2], f32s),
+            ],
+        );
+        let w = WeightsFile::parse(&b, "w.st", "x/1").unwrap();
+        assert_eq!(w.size("hidden").unwrap(), 3);
+        assert_eq!(w.dt_s().unwrap(), 0.1);
+        assert_eq!(w.tensor("a", &[2]).unwrap(), vec![1.5, -2.0]);
+        assert_eq!(w.tensor("h", &[2]).unwrap(), vec![1.5, -2.0]);
+        let msg = |r: Result<Vec<f32>, WeightsError>| r.unwrap_err().0;
+        assert!(msg(w.tensor("a", &[3])).contains("'a': expected shape [3], found [2]"));
+        assert!(msg(w.tensor("b", &[2])).contains("'b' missing"));
+        assert!(msg(w.tensor("i", &[2])).contains("expected dtype F16 or F32"));
+        assert!(w.size("zero").unwrap_err().0.contains("expected >= 1"));
+        assert!(w.size("big").unwrap_err().0.contains("at most"));
+        assert!(w.size("nope").unwrap_err().0.contains("'nope' missing"));
+        let e = WeightsFile::parse(&b, "w.st", "y/1").err().unwrap().0;
+        assert!(e.contains("w.st") && e.contains("expected \"y/1\""), "{e}");
+        let e = WeightsFile::parse(&b[..b.len() - 3], "w.st", "x/1")
+            .err()
+            .unwrap()
+            .0;
+        assert!(e.contains("truncated"), "{e}");
+    }
+}
