@@ -802,11 +802,15 @@ fn packaged_md(fmu: &Path) -> Option<ModelDescription> {
     modeldesc::from_xml(&fmu.display().to_string(), &text).ok()
 }
 
-/// Every salvage file checks against the packaged FMUs in `target/fmu/`, when they are there
-/// (`cargo xtask package`); otherwise the test says which are missing and checks nothing.
+/// Every salvage file checks against the packaged FMUs in `$CARGO_TARGET_DIR/fmu` (else
+/// `target/fmu`), when they are there (`cargo xtask package`); otherwise the test says which
+/// are missing and checks nothing.
 #[test]
 fn salvage_checks_against_packaged_fmus() {
-    let packaged = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu");
+    let packaged = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"))
+        .join("fmu");
     let opts = LoadOptions {
         fmu_dirs: vec![packaged.clone()],
         require_fmus: true,
@@ -815,6 +819,10 @@ fn salvage_checks_against_packaged_fmus() {
         "SystemStructure.ssd",
         "predictor_ar.ssd",
         "predictor_wiener.ssd",
+        "predictor_lstm_stream.ssd",
+        "prediction_ar.ssd",
+        "prediction_lstm.ssd",
+        "prediction_wiener.ssd",
         "noise_free.ssd",
         "no_prediction_noisy.ssd",
         "oracle.ssd",
