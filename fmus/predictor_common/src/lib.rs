@@ -32,3 +32,22 @@ pub mod weights;
 
 pub use contract::*;
 pub use history::History;
+
+/// Linear interpolation of a predicted trajectory: `traj[k]` is the prediction at (k+1)·`dt_s`,
+/// `current` the value at 0; `horizon_s` beyond the trajectory gives its last point. No
+/// indexing that can panic (called on the FMU step path of the trajectory predictors).
+pub fn interpolate_trajectory(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
+    if horizon_s <= 0.0 || traj.is_empty() {
+        return current;
+    }
+    let x = (horizon_s / dt_s).min(traj.len() as f64);
+    let k = (x.ceil().max(1.0) as usize).min(traj.len()); // 1-based index of the upper point
+    let hi = traj.get(k - 1).copied().unwrap_or(current);
+    let lo = if k >= 2 {
+        traj.get(k - 2).copied().unwrap_or(current)
+    } else {
+        current
+    };
+    let s = x - (k - 1) as f64;
+    lo + s * (hi - lo)
+}

@@ -40,18 +40,8 @@ impl Lstm {
     }
 }
 
-/// Linear interpolation of a trajectory `traj[k]` at (k+1)·dt, with `current` at 0.
-pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
-    if horizon_s <= 0.0 || traj.is_empty() {
-        return current;
-    }
-    let x = (horizon_s / dt_s).min(traj.len() as f64);
-    let k = x.ceil().max(1.0) as usize; // 1-based index of the upper point
-    let hi = traj[k - 1];
-    let lo = if k >= 2 { traj[k - 2] } else { current };
-    let s = x - (k - 1) as f64;
-    lo + s * (hi - lo)
-}
+/// The trajectory interpolation shared by the trajectory predictors.
+pub use predictor_common::interpolate_trajectory as interpolate;
 
 impl Predictor for Lstm {
     const MODEL_IDENTIFIER: &'static str = "predictor_lstm";

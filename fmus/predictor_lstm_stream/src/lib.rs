@@ -32,22 +32,8 @@ pub const WEIGHTS_FILE: &str = "lstm_stream.safetensors";
 /// Optional weights trained on noisy + Eq. 21 low-pass filtered inputs (`weights` = 1).
 pub const NOISY_WEIGHTS_FILE: &str = "lstm_stream_noisy.safetensors";
 
-/// Linear interpolation of a trajectory `traj[k]` at (k+1)·dt, with `current` at 0.
-pub fn interpolate(current: f64, traj: &[f64], horizon_s: f64, dt_s: f64) -> f64 {
-    if horizon_s <= 0.0 || traj.is_empty() {
-        return current;
-    }
-    let x = (horizon_s / dt_s).min(traj.len() as f64);
-    let k = (x.ceil().max(1.0) as usize).min(traj.len()); // 1-based index of the upper point
-    let hi = traj.get(k - 1).copied().unwrap_or(current);
-    let lo = if k >= 2 {
-        traj.get(k - 2).copied().unwrap_or(current)
-    } else {
-        current
-    };
-    let s = x - (k - 1) as f64;
-    lo + s * (hi - lo)
-}
+/// The trajectory interpolation shared by the trajectory predictors.
+pub use predictor_common::interpolate_trajectory as interpolate;
 
 /// The streaming LSTM predictor: shared read-only weights plus the carried state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
