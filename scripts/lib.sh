@@ -15,35 +15,88 @@ as_root() {
     else die "need root to run: $*"; fi
 }
 
-# System packages, installed with apt-get only when the capability is missing.
-ensure_system_packages() {
-    local want=()
-    command -v cc >/dev/null 2>&1 || want+=(build-essential)
-    command -v pkg-config >/dev/null 2>&1 || want+=(pkg-config)
-    # bindgen (used by the `fmi` importer crate) needs libclang.
-    if ! dpkg -s libclang-dev >/dev/null 2>&1 && ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
-        want+=(libclang-dev)
+# Library folders searched for libclang, as clang-sys (bindgen's loader) searches them.
+# SAHC_LIB_DIRS replaces the list (the set-up test points it at a temporary folder).
+library_dirs() {
+    if [ -n "${SAHC_LIB_DIRS:-}" ]; then
+        printf '%s\n' $SAHC_LIB_DIRS
+        return
     fi
-    command -v python3 >/dev/null 2>&1 || want+=(python3)
-    if command -v python3 >/dev/null 2>&1; then
-        python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || want+=(python3-venv)
-    else
-        want+=(python3-venv)
-    fi
-    if [ ${#want[@]} -gt 0 ]; then
-        log "apt-get install ${want[*]}"
-        command -v apt-get >/dev/null 2>&1 || die "missing ${want[*]} and no apt-get to install them"
-        as_root apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends "${want[@]}"
-    else
-        echo "system packages: present (cc, pkg-config, libclang, python3-venv)"
-    fi
-    command -v cargo >/dev/null 2>&1 || die "cargo not found: install a Rust toolchain (rustup, >= 1.85) first"
+    [ -n "${LIBCLANG_PATH:-}" ] && printf '%s\n' "$LIBCLANG_PATH"
+    printf '%s\n' /usr/lib /usr/lib64 /usr/lib/*-linux-gnu /usr/lib/llvm-*/lib /usr/local/lib /usr/local/llvm*/lib
 }
 
-# .venv with fmpy and libcosimpy at the tested versions (tests/python/requirements.txt).
-ensure_venv() {
-    if [ -x "$VENV/bin/python" ] && "$VENV/bin/python" - "$PY_REQUIREMENTS" <<'PY' >/dev/null 2>&1
+# True when a folder holds the C library bindgen loads: libclang.so, libclang.so.<n>,
+# libclang-<version>.so or libclang-<version>.so.<n>. libclang-cpp.so.* (the C++ interface,
+# pulled in by other packages) does not count: bindgen cannot use it.
+has_libclang() {
+    local dir lib
+    while read -r dir; do
+        for lib in "$dir"/libclang.so "$dir"/libclang.so.[0-9]* \
+                   "$dir"/libclang-[0-9]*.so "$dir"/libclang-[0-9]*.so.[0-9]*; do
+            [ -e "$lib" ] && return 0
+        done
+    done < <(library_dirs)
+    return 1
+}
+
+# True when the C compiler compiles and links a program (libc headers and crt files included).
+has_c_compiler() {
+    command -v cc >/dev/null 2>&1 || return 1
+    local tmp rc
+    tmp="$(mktemp -d)"
+    printf '#include <stdio.h>\nint main(void) { return puts("") < 0; }\n' > "$tmp/t.c"
+    cc "$tmp/t.c" -o "$tmp/t" >/dev/null 2>&1 && "$tmp/t" >/dev/null
+    rc=$?
+    rm -rf "$tmp"
+    return $rc
+}
+
+# True when `python3 -m venv` makes an environment with a working pip (needs ensurepip).
+has_python_venv() {
+    command -v python3 >/dev/null 2>&1 || return 1
+    local tmp rc
+    tmp="$(mktemp -d)"
+    python3 -m venv "$tmp/venv" >/dev/null 2>&1 && "$tmp/venv/bin/python" -m pip --version >/dev/null 2>&1
+    rc=$?
+    rm -rf "$tmp"
+    return $rc
+}
+
+# The Debian packages whose capability is missing, one per line.
+missing_system_packages() {
+    has_c_compiler || echo build-essential
+    command -v pkg-config >/dev/null 2>&1 || echo pkg-config
+    has_libclang || echo libclang-dev
+    command -v python3 >/dev/null 2>&1 || echo python3
+    # A working .venv needs no venv module; otherwise python3 must be able to make one.
+    venv_is_complete || has_python_venv || echo python3-venv
+}
+
+# System packages, installed with apt-get only when the capability is missing; each capability
+# is checked again afterwards, so a package that did not provide it is an error, not a later
+# build failure.
+ensure_system_packages() {
+    command -v cargo >/dev/null 2>&1 || die "cargo not found: install a Rust toolchain (rustup, >= 1.85) first"
+    local want
+    mapfile -t want < <(missing_system_packages)
+    if [ ${#want[@]} -eq 0 ]; then
+        echo "system packages: present (C compiler links, pkg-config, libclang for bindgen, python3 venv + ensurepip)"
+        return
+    fi
+    log "apt-get install ${want[*]}"
+    command -v apt-get >/dev/null 2>&1 || die "missing ${want[*]} and no apt-get to install them"
+    as_root apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends "${want[@]}"
+    mapfile -t want < <(missing_system_packages)
+    [ ${#want[@]} -eq 0 ] || die "still missing after apt-get install: ${want[*]}"
+    echo "system packages: installed and checked"
+}
+
+# True when .venv holds fmpy, libcosimpy and pythonfmu at the versions of
+# tests/python/requirements.txt, and they import.
+venv_is_complete() {
+    [ -x "$VENV/bin/python" ] && "$VENV/bin/python" - "$PY_REQUIREMENTS" <<'PY' >/dev/null 2>&1
 import sys
 from importlib.metadata import version
 for line in open(sys.argv[1]):
@@ -51,15 +104,20 @@ for line in open(sys.argv[1]):
     if line:
         name, want = line.split('==')
         assert version(name) == want, (name, version(name), want)
-import fmpy, libcosimpy  # noqa: F401
+import fmpy, libcosimpy, pythonfmu  # noqa: F401
 PY
-    then
-        echo "python venv: $VENV (fmpy, libcosimpy present)"
+}
+
+# .venv with the Python packages at the tested versions (tests/python/requirements.txt).
+ensure_venv() {
+    if venv_is_complete; then
+        echo "python venv: $VENV (fmpy, libcosimpy, pythonfmu at the pinned versions)"
         return
     fi
     log "creating $VENV (pip install -r tests/python/requirements.txt)"
     [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
     "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$PY_REQUIREMENTS"
+    venv_is_complete || die "$VENV: packages of $PY_REQUIREMENTS still missing or at other versions after pip install"
 }
 
 # <target-dir> as cargo sees it ($CARGO_TARGET_DIR, build.target-dir or <repo>/target).

@@ -26,6 +26,7 @@ report() {
     printf '%s\n' "${SUMMARY[@]}"
 }
 
+stage "set-up detection test (libclang for bindgen)" ./tests/shell/libclang_detection.sh
 stage "system packages" ensure_system_packages
 stage "python venv (fmpy, libcosimpy)" ensure_venv
 FMU_DIR="$(target_dir)/fmu"
