@@ -149,7 +149,7 @@ fn salvage_restart_in_a_fresh_unpack_directory() {
     restart(false);
 }
 
-/// Issue 4, Deliver 7: the salvage system as an `.ssp` (packed by the CLI from
+/// The salvage system as an `.ssp` (packed by the CLI from
 /// `predictor_ar.ssd`, its `.ssv` files and the packaged FMUs) runs through the CLI.
 #[test]
 fn salvage_ssp_packed_and_run_by_the_cli() {

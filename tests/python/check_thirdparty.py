@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Third-party FMUs in the master, compared with fmpy and libcosim (issue 7, item 2).
+"""Third-party FMUs in the master, compared with fmpy and libcosim.
 
 Builds the pythonfmu FMUs of tests/thirdparty/models (tests/thirdparty/build.sh) -- FMUs this
 project did not write: pythonfmu's C++ FMI layer, binaries from the PyPI wheel -- and runs

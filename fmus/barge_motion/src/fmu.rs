@@ -62,7 +62,7 @@ pub enum Source {
         rao_path: PathBuf,
         /// The table itself, read when the configuration is resolved and kept in the
         /// (serialised) state, so that a state restored in another instance or process, whose
-        /// unpack directory differs, rebuilds the record without the original file (issue 7:
+        /// unpack directory differs, rebuilds the record without the original file (before,
         /// a checkpoint restarted in a fresh unpack directory failed with "rao_file: cannot read").
         rao: RaoTable,
     },

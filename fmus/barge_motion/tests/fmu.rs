@@ -195,13 +195,13 @@ fn serialised_state_rebuilds_bit_identically() {
     );
 }
 
-/// Issue 7 (determinism after checkpoint-and-restart): a state serialised by an instance whose
+/// Determinism after checkpoint-and-restart: a state serialised by an instance whose
 /// resources directory is gone afterwards (the master's first run removed its unpack directory)
 /// is restored in another instance and rebuilds the record bit-identically: the RAO table
 /// travels in the state instead of being re-read from the first instance's path.
 #[test]
-fn issue7_state_restores_after_the_resources_directory_is_gone() {
-    let d = tmpdir("issue7_resources");
+fn state_restores_after_the_resources_directory_is_gone() {
+    let d = tmpdir("restore_without_resources");
     std::fs::copy(res().join("barge_rao.csv"), d.join("barge_rao.csv")).unwrap();
     let md = BargeMotion::description();
     let mut v = Values::from_description(&md);

@@ -1,5 +1,5 @@
 //! The shipped LSTM weights (`fmus/predictor_lstm/resources/lstm.safetensors`) against the
-//! training framework and the test sea (issue 5, tests):
+//! training framework and the test sea:
 //! * the FMU's hand-written forward pass gives the numbers of candle's own `candle_nn::LSTM` +
 //!   `candle_nn::Linear` (loaded from the same file by candle's safetensors reader, so the F16
 //!   decoding is pinned too) and of the training graph (`lstm_train::lstm::CandleNet`);

@@ -1,4 +1,4 @@
-//! Issue 7, item 3 (faulty conditions): an FMU that returns `fmi2Discard`, `fmi2Error` or
+//! Faulty conditions: an FMU that returns `fmi2Discard`, `fmi2Error` or
 //! `fmi2Fatal` in the middle of a run of the salvage system stops the run with an error that
 //! names the instance, the status, the step and the time; the result file written so far is
 //! committed, readable, finite, and equal row for row to the same rows of a run without the

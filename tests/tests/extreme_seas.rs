@@ -1,4 +1,4 @@
-//! Issue 7, item 3 (extreme conditions): the salvage system (examples/salvage/oracle.ssd, the
+//! Extreme conditions: the salvage system (examples/salvage/oracle.ssd, the
 //! packaged FMUs) in the Fig. 4 sea states (`barge.preset` 1..9 = Tp 8/12/16 s × Hs 1/3/5 m)
 //! in every compensation mode (`sahc_i.mode` 0 none / 1 PHC / 2 SAHC).
 //!

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Long-run sweep (issue 7, item 5): every Fig. 4 sea state x every compensation mode in ONE
+"""Long-run sweep: every Fig. 4 sea state x every compensation mode in ONE
 `sahc-master sweep`, peak RSS of the sweep against a single case (/usr/bin/time -v), and a
 summary of warnings at the end.
 
-  python3 tests/python/hardening_sweep.py --master <target>/release/sahc-master \
-      --fmu-dir <target>/fmu --stop 2000 --threads 2 --out /tmp/hardening-sweep
+  python3 tests/python/long_run_sweep.py --master <target>/release/sahc-master \
+      --fmu-dir <target>/fmu --stop 2000 --threads 2 --out long-run-sweep
 
 Writes <out>/sweep.toml (27 cases: barge.preset 1..9 x sahc_i.mode 0/1/2 on
 examples/salvage/oracle.ssd), runs it under `nice -n 10 /usr/bin/time -v`, runs case 0 alone the

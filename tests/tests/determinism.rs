@@ -1,4 +1,4 @@
-//! Issue 7, item 4 (determinism): the same system, parameters and seed give bit-identical
+//! Determinism: the same system, parameters and seed give bit-identical
 //! result files
 //! * across repeated runs (fresh FMU instances each time),
 //! * across sweep thread counts 1 and 2 (`orchestrator::sweep::run_all`, what
