@@ -10,8 +10,8 @@ The same two networks as the Rust side, with random weights (timing only, no dat
   step; inference = one LSTM step + head at batch 1.
 
 Never used by the tests. Setup (PyPI):
-    python3 -m venv /tmp/venv-torch && /tmp/venv-torch/bin/pip install torch
-    nice -n 10 /tmp/venv-torch/bin/python scripts/bench_torch.py [--hidden 64] [--threads 2]
+    python3 -m venv .venv-torch && .venv-torch/bin/pip install torch
+    nice -n 10 .venv-torch/bin/python scripts/bench_torch.py [--hidden 64] [--threads 2]
 Prints a Markdown table (ms per training step with `--threads` threads, µs per prediction
 with 1 thread).
 """

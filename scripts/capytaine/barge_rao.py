@@ -6,7 +6,8 @@ Box 140 m x 56 m at 3.6 m draft (wetted part only, two symmetry planes), head se
 freedom surge, heave and pitch about the CoG at (0, 0, KG - T) with KG = 5 m (not in the paper).
 Inertia M = 26,159 t (Table 1 displacement), I55 = 4.3e10 kg m2 (Table 1); hydrostatics from the
 geometry (Capytaine); a soft surge spring of 4.9e5 N/m stands in for the four-point mooring
-(physics notes A3: Table 1's 4.9e5 kN/m is not physical). Potential flow only, no viscous damping.
+(Table 1's 4.9e5 kN/m would give a surge period of 2 pi sqrt(M/k) = 1.5 s, not physical for a
+catenary chain with 746.7 kN pretension). Potential flow only, no viscous damping.
 
 Output: CSV with columns
     period_s,omega_rad_s,heave_amp_m_per_m,heave_phase_rad,pitch_amp_rad_per_m,pitch_phase_rad
@@ -15,11 +16,11 @@ Re(RAO a e^{-i w t}); pitch right-handed about +y (positive = +x end DOWN; the p
 pitch is the negative of this).
 
 Usage:
-    python3 -m venv /tmp/venv-capy && /tmp/venv-capy/bin/pip install capytaine
-    /tmp/venv-capy/bin/python scripts/capytaine/barge_rao.py --resolution 72 28 4 \
+    python3 -m venv .venv-capy && .venv-capy/bin/pip install capytaine
+    .venv-capy/bin/python scripts/capytaine/barge_rao.py --resolution 72 28 4 \
         --out fmus/barge_motion/resources/barge_rao.csv
 
-Pitfall (physics notes): Capytaine may reorder omega in its result dataset, so omega is read
+Pitfall: Capytaine may reorder omega in its result dataset, so omega is read
 back from the result, never assumed to be in input order.
 """
 
@@ -33,9 +34,9 @@ import capytaine as cpt
 
 L, B, T = 140.0, 56.0, 3.6  # m (Table 1: 140 x 56 x 8.88 m hull, 3.6 m draft)
 KG = 5.0  # m above keel (assumed)
-MASS = 26_159e3  # kg (Table 1 displacement; inertial mass, see notes A1)
+MASS = 26_159e3  # kg (Table 1 displacement; inertial mass: the 3.6 m box displaces 28,930 t = this + the wreck's dead load)
 I55 = 4.3e10  # kg m2 (Table 1 pitch inertia)
-K_SURGE = 4.9e5  # N/m soft mooring (notes A3)
+K_SURGE = 4.9e5  # N/m soft mooring (see the docstring)
 RHO, G = 1025.0, 9.81
 
 

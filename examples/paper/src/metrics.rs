@@ -250,7 +250,7 @@ mod tests {
 
     #[test]
     fn pure_delay_residual_matches_two_sin_half_omega_tau() {
-        // x(t) − x(t − τ) for a sine has amplitude 2·sin(ωτ/2)·A (physics notes, cross-check)
+        // x(t) − x(t − τ) for a sine has amplitude 2·sin(ωτ/2)·A (the residual of a pure delay)
         let (w, tau, dt) = (0.524, 0.6, 0.005);
         let n = (2.0 * PI / w * 20.0 / dt) as usize;
         let k = (tau / dt).round() as usize;

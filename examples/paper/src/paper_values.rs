@@ -24,14 +24,17 @@ pub const FILTER_DELAY_S: (f64, f64) = (2.5, 3.0);
 /// Best input length of the LSTM [s] (Sect. 3.2).
 pub const BEST_INPUT_LENGTH_S: f64 = 25.0;
 
-/// Physics-notes cross-checks (/work/shared/reference/physics-notes.md), quoted in the report.
-pub mod notes {
-    /// Eq. 21 phase delay at Tp = 12 s [s] (B6).
+/// Closed-form and linear cross-checks, quoted in the report. Not the paper's numbers and not
+/// ours: each is printed by `scripts/linear_crosscheck.py` (standard-library Python), whose
+/// docstring gives the formulas.
+pub mod cross_checks {
+    /// Eq. 21 phase delay at Tp = 12 s [s]: 2·atan(ω/ωn)/ω, ω = 2π/12 s, ωn = 0.8 rad/s.
     pub const FILTER_DELAY_TP12_S: f64 = 2.21;
-    /// Eq. 21 amplitude at Tp = 12 s (B6).
+    /// Eq. 21 amplitude at Tp = 12 s: ωn²/(ωn² + ω²).
     pub const FILTER_GAIN_TP12: f64 = 0.70;
-    /// Linear model: SAHC as a 0.6 s first-order lag, heave change [%].
+    /// SAHC as a 0.6 s first-order lag, residual |1 − C(iω)| weighted over the Hs 3 / Tp 12
+    /// barge heave spectrum: heave change [%].
     pub const LINEAR_LAG_06_HEAVE_PCT: f64 = -71.0;
-    /// Linear model: filter + 0.6 s lag, no prediction, heave change [%].
+    /// The same with the Eq. 21 filter before the lag (no prediction): heave change [%].
     pub const LINEAR_FILTER_NO_PRED_HEAVE_PCT: f64 = 11.0;
 }

@@ -1098,13 +1098,13 @@ pub fn write_all(
         paper: "minimal effect; only pitch slightly weakened".into(),
         ours: format!("{} / {}", pct(phc_h.unwrap_or(f64::NAN)), pct(phc_p.unwrap_or(f64::NAN))),
         difference: "qualitative".into(),
-        reason: "Our heave change is just under the issue's 15 % bound (the short-run test sees +14.99 %, a margin of 0.01 points), pitch is larger. Ours makes the motion larger rather than smaller: the gas spring in series with the 600 m slings (k_s = 1.31 MN/m) softens the suspension, moving the wreck's natural period (4.8 s with locked cylinders, wreck_dynamics README) towards the wave band, so more motion is transmitted; the planning notes' linear cross-check gives a transmissibility of 1.10 → 1.15 (+5 %). The paper's gas volume and PHC damping are not given, which sets the size of this effect.".into(),
+        reason: "Our heave change is just under the 15 % that the reproduction's short-run test accepts as \"minimal effect\" (it sees +14.99 %, a margin of 0.01 points), pitch is larger. Ours makes the motion larger rather than smaller: the gas spring (2.62 MN/m) in series with the 600 m slings (k_s = 1.31 MN/m) softens the suspension, moving the wreck's natural period (4.8 s with locked cylinders, wreck_dynamics README) towards the wave band, so more motion is transmitted; a linear mass-spring estimate over the barge heave spectrum (scripts/linear_crosscheck.py) gives a transmissibility of 1.19 → 1.33–1.42 (+12…+19 % for 5…1 % damping) with our wreck mass, +5 % with the paper-literal 2500 t. The paper's gas volume and PHC damping are not given, which sets the size of this effect.".into(),
         paper_value: None,
         our_value: phc_h,
     });
     let (sh, sp) = change(&idx, "fig13_sahc", "fig13_none");
-    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: heave", pv::SAHC_NO_PRED_HEAVE_PCT, sh, "A 0.6 s loop delay leaves a residual 2·sin(ωτ/2) ≈ 0.31 at Tp 12 s (notes, linear cross-check: −70…−71 %); our wreck is mass variant B (4660 t × 1.5, notes B2) and the cylinder PID is tuned for a 0.6 s lag (Kp 0.14, Ki 0.02, sahc_cylinder README), so the loop lag, not the paper's unstated gains, sets the figure."));
-    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: pitch", pv::SAHC_NO_PRED_PITCH_PCT, sp, "The linear model predicts the same reduction in pitch as in heave (notes, linear cross-check); the paper's lower pitch figure is not explained by it (coupling or non-linearity of their implementation)."));
+    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: heave", pv::SAHC_NO_PRED_HEAVE_PCT, sh, "A 0.6 s loop delay leaves a residual 2·sin(ωτ/2) ≈ 0.31 at Tp 12 s (weighted over the barge heave spectrum, scripts/linear_crosscheck.py: −70…−71 %); our wreck is mass variant 1 (4660 t × 1.5: nine slings of 518 t each, wreck_dynamics README) and the cylinder PID is tuned for a 0.6 s lag (Kp 0.14, Ki 0.02, sahc_cylinder README), so the loop lag, not the paper's unstated gains, sets the figure."));
+    comps.push(cmp_pct("SAHC no prediction (no noise) vs none: pitch", pv::SAHC_NO_PRED_PITCH_PCT, sp, "A linear model predicts the same reduction in pitch as in heave (the residual |1 − C(iω)| does not depend on the channel); the paper's lower pitch figure is not explained by it (coupling or non-linearity of their implementation)."));
     let (lh, lp) = change(&idx, "fig13_lstm_p0_6", "fig13_sahc");
     comps.push(cmp_pct("LSTM 0.6 s prediction vs SAHC no prediction: heave", pv::PRED_06_VS_NO_PRED_HEAVE_PCT, lh, "Limited by the predictor's 0.6 s error and by how much of the loop lag is a pure delay; see the oracle row below for the ideal-prediction bound."));
     comps.push(cmp_pct(
@@ -1142,12 +1142,12 @@ pub fn write_all(
         paper: "poor / 'invalid'".into(),
         ours: format!("{} / {}", pct(nh.unwrap_or(f64::NAN)), pct(np.unwrap_or(f64::NAN))),
         difference: "qualitative".into(),
-        reason: format!("Eq. 21 delays the reference by ≈ {:.2} s and cuts it to {:.2} at Tp 12 s (notes B6); with the 0.6 s loop lag the linear model gives {:+.0} % (notes, cross-check).", pv::notes::FILTER_DELAY_TP12_S, pv::notes::FILTER_GAIN_TP12, pv::notes::LINEAR_FILTER_NO_PRED_HEAVE_PCT),
+        reason: format!("Eq. 21 delays the reference by ≈ {:.2} s and cuts it to {:.2} at Tp 12 s (2·atan(ω/ωn)/ω and ωn²/(ωn² + ω²)); with the 0.6 s loop lag a linear model over the barge heave spectrum gives {:+.0} % (scripts/linear_crosscheck.py).", pv::cross_checks::FILTER_DELAY_TP12_S, pv::cross_checks::FILTER_GAIN_TP12, pv::cross_checks::LINEAR_FILTER_NO_PRED_HEAVE_PCT),
         paper_value: None,
         our_value: nh,
     });
     let (qh, qp) = change(&idx, "fig15_lstm_p3_0", "fig13_none");
-    let amp = "The filtered input is 30 % smaller at Tp 12 s (|H| = 0.70, notes B6) and the shipped LSTM was trained on clean data (predictor_lstm README; `train --noisy` is not shipped), so it predicts the filtered signal: even a perfect delay compensation leaves ≈ 30 % of the motion; residual noise adds to it.";
+    let amp = "The filtered input is 30 % smaller at Tp 12 s (|H| = ωn²/(ωn² + ω²) = 0.70) and the shipped LSTM was trained on clean data (predictor_lstm README; `train --noisy` is not shipped), so it predicts the filtered signal: even a perfect delay compensation leaves ≈ 30 % of the motion; residual noise adds to it.";
     comps.push(cmp_pct(
         "noise + filter, LSTM 3 s vs none: heave",
         pv::NOISY_PRED_3_HEAVE_PCT,
@@ -1166,7 +1166,7 @@ pub fn write_all(
             paper: format!("{:.0} s", pv::NOISY_BEST_PREDICTION_S),
             ours: format!("{h:.1} s"),
             difference: format!("{:+.1} s", h - pv::NOISY_BEST_PREDICTION_S),
-            reason: format!("Filter phase delay {:.2} s at Tp 12 s (not 2.5–3 s, notes B6) + 0.6 s loop ≈ 2.8 s.", pv::notes::FILTER_DELAY_TP12_S),
+            reason: format!("Filter phase delay {:.2} s at Tp 12 s (2·atan(ω/ωn)/ω; not 2.5–3 s) + 0.6 s loop ≈ 2.8 s.", pv::cross_checks::FILTER_DELAY_TP12_S),
             paper_value: Some(pv::NOISY_BEST_PREDICTION_S),
             our_value: Some(*h),
         });
@@ -1177,7 +1177,7 @@ pub fn write_all(
             paper: format!("{:.1}–{:.1} s", pv::FILTER_DELAY_S.0, pv::FILTER_DELAY_S.1),
             ours: format!("{:.1} / {:.1} s (gain {:.2} / {:.2})", fc.heave_delay_s, fc.pitch_delay_s, fc.heave_gain, fc.pitch_gain),
             difference: format!("{:+.1} s vs the lower bound", fc.heave_delay_s - pv::FILTER_DELAY_S.0),
-            reason: "ωn = 0.8 rad/s, ζ = 1: phase delay 2·atan(ω/ωn)/ω = 2.21 s at 0.524 rad/s; 2.5 s only as ω → 0 (notes B6).".into(),
+            reason: "ωn = 0.8 rad/s, ζ = 1: phase delay 2·atan(ω/ωn)/ω = 2.21 s at 0.524 rad/s; 2.5 s (= 2/ωn) only as ω → 0.".into(),
             paper_value: Some(pv::FILTER_DELAY_S.0),
             our_value: Some(fc.heave_delay_s),
         });

@@ -1,5 +1,5 @@
 //! Short simulations (300 s: 50 s warm-up + 250 s analysed) of the salvage system through the
-//! master, checking the paper's qualitative results (issue 6): PHC changes the wreck heave STD
+//! master, checking the paper's qualitative results: PHC changes the wreck heave STD
 //! by < 15 %, SAHC without prediction (no noise) cuts it by > 40 %, the best oracle lead lies in
 //! 0.3–1.0 s, with noise + Eq. 21 filter the LSTM at 3 s beats no prediction. Needs the packaged FMUs
 //! (`cargo xtask package` → `target/fmu/`, or `$CARGO_TARGET_DIR/fmu`; `scripts/test.sh` does it).

@@ -8,7 +8,7 @@
 //! * The same networks in candle at batch 1 (windowed: one 25 s window; streaming: one step +
 //!   head), for comparison with the hand-written loops.
 //! * Training: ms per optimizer step and s per epoch, wall and process CPU time (utime + stime
-//!   from `/proc/self/stat`, so a busy shared machine shows as wall ≫ CPU/threads) for the
+//!   from `/proc/self/stat`, so a busy machine shows as wall ≫ CPU/threads) for the
 //!   streaming LSTM (`stream::train_on`) and the windowed LSTM (`lstm::train`, default
 //!   configuration).
 //!

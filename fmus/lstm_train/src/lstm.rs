@@ -594,7 +594,7 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
         .transpose()?
         .unwrap_or(1);
     // candle's CPU matmul uses rayon; the count is read at first use. The shipped weights were
-    // trained on 1 thread (also the fastest on this shared 2-core machine).
+    // trained on 1 thread (also the fastest on a loaded 2-core machine).
     std::env::set_var("RAYON_NUM_THREADS", threads.to_string());
     let time_steps: Option<usize> = opt(args, "--time-steps").map(|s| s.parse()).transpose()?;
     let out = opt(args, "--out").map(PathBuf::from).unwrap_or_else(|| {
