@@ -27,6 +27,7 @@ report() {
 }
 
 stage "set-up detection test (libclang for bindgen)" ./tests/shell/libclang_detection.sh
+stage "no build-machine paths in tracked text" ./tests/shell/no_machine_paths.sh
 stage "system packages" ensure_system_packages
 stage "python venv (fmpy, libcosimpy)" ensure_venv
 FMU_DIR="$(target_dir)/fmu"
