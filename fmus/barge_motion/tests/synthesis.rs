@@ -1,5 +1,5 @@
 //! Synthesised records against independent references: the response-spectrum integral,
-//! the planning notes' figures, reproducibility by seed.
+//! an independent numpy synthesis, reproducibility by seed.
 
 use barge_motion::rao::RaoTable;
 use barge_motion::sea::{Jonswap, SeaState, FIG4_PRESETS};
@@ -67,8 +67,10 @@ fn std_matches_response_spectrum_integral_all_presets() {
 }
 
 #[test]
-fn test_sea_state_matches_planning_notes() {
-    // notes sect. A: Hs 3 / Tp 12 / γ 3.3: heave std 0.314 m, pitch std 0.684°.
+fn test_sea_std_matches_an_independent_numpy_synthesis() {
+    // Reference: the same JONSWAP spectrum (DNV form, γ 3.3) and RAO table synthesised
+    // independently in numpy (deterministic amplitudes, 20 000 samples at 0.1 s, seed 12345):
+    // Hs 3 / Tp 12: heave std 0.314 m, pitch std 0.684°.
     let rao = RaoTable::embedded_default();
     let sea = SeaState {
         hs_m: 3.0,

@@ -1,5 +1,5 @@
 //! Discrete PID position loop of one SAHC (paper Sect. 4: "traditional PID controllers for
-//! position closed-loop control"; gains not given, notes B5).
+//! position closed-loop control"; gains not given: tuned for the paper's 0.6 s lag, see the crate README).
 //!
 //! Sampled every `period_s` (default 10 ms, held in between — zero-order hold on the valve):
 //!

@@ -356,21 +356,21 @@ impl Model for SahcCylinder {
                 "chamber_volume",
                 Some("m3"),
                 d.chamber_volume_m3,
-                "V10 = V20, initial oil volume per active chamber (notes B5)",
+                "V10 = V20, initial oil volume per active chamber (not in the paper: A_a x 2.5 m + 10 %)",
             ),
             (
                 vr::STROKE,
                 "stroke",
                 Some("m"),
                 d.stroke_m,
-                "End stops at x_c = +-stroke (notes B5)",
+                "End stops at x_c = +-stroke (not in the paper)",
             ),
             (
                 vr::VALVE_LIMIT,
                 "valve_limit",
                 Some("m"),
                 d.valve_limit_m,
-                "|x_v| limit (notes B5)",
+                "|x_v| limit (not in the paper: sized for the peak lifter speed)",
             ),
             (
                 vr::KP,
@@ -797,7 +797,7 @@ mod tests {
     fn stroke_end_is_reached_and_flagged() {
         // Reference beyond the stroke (barge 3 m down ⇒ x_ref = +3 m): the piston stops on the
         // extension end stop, flagged. (Retraction beyond ≈ −1.6 m is force-limited first: the
-        // gas spring stiffens and 2·A_a·P_s = 10 MN is not enough, notes B1.)
+        // gas spring stiffens and 2·A_a·P_s = 10 MN is not enough, see the crate README.)
         let (mut m, mut v) = make(2, &[]);
         v.set_real(vr::HEAVE_REF, -3.0);
         let f0 = v.real(vr::STATIC_LOAD);

@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! P_p  = P0 · (V0 / (V0 + 2·A_p·x_c))^n                                   (15)
-//! P0   = F_top,0 / (2·A_p)          (Eq. 16 corrected: it is a force balance, notes B1)
+//! P0   = F_top,0 / (2·A_p)          (Eq. 16 corrected: it is a force balance, README)
 //! q1   = 2·(A_a·ẋ_c + V1/β·Ṗ1),  q2 = 2·(A_a·ẋ_c − V2/β·Ṗ2)                 (17)
 //! V1   = V10 + A_a·x_c,  V2 = V20 − A_a·x_c
 //! q1   = C_d·ω·x_v·√(2(P_s−P1)/ρ),  q2 = C_d·ω·x_v·√(2·P2/ρ)    for x_v ≥ 0 (18)
@@ -14,7 +14,7 @@
 //! m_c·ẍ_c + b_c·ẋ_c = 2·A_a·(P1 − P2) + 2·A_p·P_p − F_s + F_stop            (19)
 //! ```
 //!
-//! `F_s` is the *total* top tension of the sling (static preload included, notes B1/B2), so the
+//! `F_s` is the *total* top tension of the sling (static preload included, see the README), so the
 //! piston is in equilibrium at `x_c = 0`, `P1 = P2` when `F_s = F_top,0`. The signed square root
 //! is regularised by a C¹ cubic laminar zone below `dp_laminar` ([`orifice`]). `F_stop` is a
 //! one-sided stiff spring-damper beyond `±stroke` ([`end_stop_force`]).
@@ -58,7 +58,7 @@ impl Mode {
 }
 
 /// Plant parameters. Defaults ([`Params::table3`]) are Table 3 plus the values the paper does
-/// not state (physics notes B1, B5); see the crate README for sources.
+/// not state; see the crate README for sources and reasons.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     /// Operating mode.
@@ -87,11 +87,11 @@ pub struct Params {
     pub damping_n_s_m: f64,
     /// F_top,0, static top tension carried by the gas spring [N] (572 t·g).
     pub static_load_n: f64,
-    /// V10 = V20, initial oil volume of each active chamber [m³] (notes B5: 0.6875).
+    /// V10 = V20, initial oil volume of each active chamber [m³] (not in the paper: 0.6875).
     pub chamber_volume_m3: f64,
-    /// Half stroke: the end stops sit at x_c = ±stroke [m] (notes B5: 2.5).
+    /// Half stroke: the end stops sit at x_c = ±stroke [m] (not in the paper: 2.5).
     pub stroke_m: f64,
-    /// |x_v| limit of the valve opening [m] (notes B5: 0.10).
+    /// |x_v| limit of the valve opening [m] (not in the paper: 0.10).
     pub valve_limit_m: f64,
     /// Width of the laminar (regularised) zone of the orifice law [Pa] (0.5 MPa).
     pub dp_laminar_pa: f64,
@@ -110,7 +110,7 @@ impl Default for Params {
 }
 
 impl Params {
-    /// Table 3 values plus the notes-B5 choices for the unstated ones, mode = SAHC.
+    /// Table 3 values plus the README's choices for the unstated ones, mode = SAHC.
     pub fn table3() -> Params {
         Params {
             mode: Mode::Active,
@@ -149,7 +149,7 @@ impl Params {
         self.gas_exponent * self.p0() * a2 * a2 / self.gas_volume_m3
     }
 
-    /// Initial active-chamber pressure P1 = P2 = P_s/2 [Pa] (notes B5).
+    /// Initial active-chamber pressure P1 = P2 = P_s/2 [Pa] (symmetric; not in the paper).
     pub fn initial_chamber_pressure(&self) -> f64 {
         0.5 * self.supply_pressure_pa
     }

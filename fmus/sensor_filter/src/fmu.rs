@@ -159,13 +159,13 @@ impl Model for SensorFilter {
             .unit("m")
             .start(0.063)
             .min(0.0)
-            .describe("Std of white Gaussian heave noise per sample (0 = off); default 0.2 x heave std at Hs 3/Tp 12 (notes B5)");
+            .describe("Std of white Gaussian heave noise per sample (0 = off); default 0.2 x heave std at Hs 3/Tp 12 (a choice: the paper gives no level)");
         b.real(vr::NOISE_PITCH, "noise_pitch", Parameter, Fixed)
             .unit("rad")
             .display_unit("deg")
             .start(2.39e-3)
             .min(0.0)
-            .describe("Std of white Gaussian pitch noise per sample (0 = off); default 0.137 deg = 0.2 x pitch std (notes B5)");
+            .describe("Std of white Gaussian pitch noise per sample (0 = off); default 0.137 deg = 0.2 x pitch std (a choice: the paper gives no level)");
         b.integer(vr::SEED, "seed", Parameter, Fixed)
             .start_int(1)
             .describe("Noise seed (ChaCha8, counter-based per sample)");

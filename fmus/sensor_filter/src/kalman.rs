@@ -10,7 +10,7 @@
 //! the filter can follow, so the estimate of the *current* motion has far less delay than a
 //! low-pass. Tuning from the σ parameters: each mode's white-noise intensity gives it a
 //! stationary variance σ_s²/3, where σ_s is the expected motion std (parameter; default = the
-//! Hs 3 / Tp 12 barge record's std, i.e. 5 × the default noise σ, notes B5); the measurement
+//! Hs 3 / Tp 12 barge record's std, i.e. 5 × the default noise σ); the measurement
 //! noise variance is R = σ_n². Only the ratio σ_s/σ_n matters for the gain.
 //!
 //! Discretisation is exact: Φ_i = e^{A_i T} in closed form (underdamped), and the process-noise

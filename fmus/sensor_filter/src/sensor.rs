@@ -45,7 +45,7 @@ pub struct SensorParams {
 }
 
 impl SensorParams {
-    /// Defaults: notes B5 noise (0.2 × the Hs 3 / Tp 12 motion std), T = 0.1 s, ωn = 0.8 rad/s,
+    /// Defaults: noise 0.2 × the Hs 3 / Tp 12 motion std (README), T = 0.1 s, ωn = 0.8 rad/s,
     /// ω_w = 2π/12 rad/s, low-pass selected.
     pub fn defaults() -> Self {
         SensorParams {

@@ -291,7 +291,7 @@ fn kalman_has_less_delay_than_the_lowpass() {
             if idx == 5 && wlabel == "2pi/Tp" {
                 continue;
             }
-            // noise 0.2 x the record's std (notes B5), Kalman tuned to the record's std
+            // noise 0.2 x the record's std (the default's rule), Kalman tuned to the record's std
             let set = |v: &mut Values| {
                 v.set_real(vr::NOISE_HEAVE, 0.2 * sd_h);
                 v.set_real(vr::NOISE_PITCH, 0.2 * sd_p);
@@ -356,7 +356,7 @@ fn kalman_has_less_delay_than_the_lowpass() {
                     );
                 }
                 if idx == 5 {
-                    // the notes' cross-correlation lag of the low-pass: 2.2 s at Tp 12 (+ hold)
+                    // phase delay of the low-pass at the Tp 12 peak, 2·atan(ω/ωn)/ω = 2.21 s (+ 0.05 s hold)
                     assert!((lags[0] - 2.2).abs() < 0.25, "{}", lags[0]);
                 }
             }

@@ -12,7 +12,7 @@
 //! ```
 //!
 //! Without slack, T_i = F_top0 + k_s·Δl_i, F = Σ k_s·Δl_i and (for Σ w_x,i = 0)
-//! M = Σ w_x,i·cosθ_w·k_s·Δl_i — exactly Eqs. 6 and 10 in deviation form (physics notes B2).
+//! M = Σ w_x,i·cosθ_w·k_s·Δl_i — exactly Eqs. 6 and 10 in deviation form (wreck_dynamics README).
 //! The paper's pitch convention applies: positive θ raises the +x end (Eq. 3).
 
 use serde::{Deserialize, Serialize};

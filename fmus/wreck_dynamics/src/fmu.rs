@@ -169,7 +169,7 @@ impl Model for WreckDynamics {
             .start_int(1)
             .min(0.0)
             .max(2.0)
-            .describe("0 = paper-literal 2500 t / 1.7e9 kg.m2, 1 = wreck + claws 4660 t / 3.14e9 (notes B2), 2 = mass/inertia parameters");
+            .describe("0 = paper-literal 2500 t / 1.7e9 kg.m2, 1 = wreck + claws 4660 t / 3.14e9 (9 x 518 t per sling), 2 = mass/inertia parameters");
         let outs: [(u32, &str, &str, &str); 4] = [
             (
                 vr::HEAVE,

@@ -1,5 +1,5 @@
 //! Wreck heave and pitch dynamics, Zhang et al. 2023 Sect. 2.2.3 (Eqs. 7–14), written about the
-//! static equilibrium (deviation form, physics notes B2). FMI-free.
+//! static equilibrium (deviation form, README). FMI-free.
 //!
 //! ```text
 //! k_add·m·z̈ + D_z·ż|ż| = F                        (7), F = Σ k_s·Δl_i (deviation force)
@@ -23,7 +23,7 @@ pub struct Params {
     pub inertia_kg_m2: f64,
     /// k_add, added-mass factor applied to both m and I [-] (Table 3: 1.5).
     pub added_mass_factor: f64,
-    /// C_D, drag shape coefficient [-] (not given; 1.2, notes B5). 0 switches drag off.
+    /// C_D, drag shape coefficient [-] (not given; 1.2, README). 0 switches drag off.
     pub cd: f64,
     /// L_w [m] (90).
     pub length_m: f64,
@@ -39,7 +39,7 @@ pub enum MassVariant {
     /// Paper-literal: m = 2500 t, I = 1.7e9 kg·m² (Table 3; I = 2500 t·(90² + 8²)/12).
     PaperLiteral,
     /// Wreck + nine claws: m = 4660 t (= 9 × 517.8 t, the per-sling 518 t), I = 1.7e9 +
-    /// 240 t·Σx² = 3.14e9 kg·m² (notes B2, default).
+    /// 240 t·Σx² = 3.14e9 kg·m² (default; the README derives it).
     WreckAndClaws,
     /// The `mass` and `inertia` parameters as given.
     Custom,

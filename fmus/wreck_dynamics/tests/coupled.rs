@@ -53,7 +53,7 @@ fn zoh_1ms_agrees_with_fine_step() {
 #[test]
 fn locked_zoh_growth_matches_negative_damping_closed_form() {
     // Locked SAHCs, no drag: the ZOH delay H/2 on nine slings acts as damping −9·k_s·H/2, so the
-    // wreck heave amplitude grows at σ = 9·k_s·H / (4·k_add·m) (notes B4).
+    // wreck heave amplitude grows at σ = 9·k_s·H / (4·k_add·m).
     let h = 0.01;
     let c = Case {
         mode: 0,
