@@ -6,14 +6,17 @@
 //! [`slave::mock`] the closure-built test one), [`algorithm`] (connections and stepping),
 //! [`execution`] (owns time, initialization, checkpoints), [`observer`] (CSV recorder, stats),
 //! manipulation by start values / `--set` overrides ([`execution::Execution::initialize`]).
-//! [`run`] ties a system file to a recorded run; [`sweep`] runs many.
+//! [`run`] ties a system file to a recorded run; [`sweep`] runs many; [`gather`] records and
+//! gathers a sweep run case by case, [`slurm`] submits one as a Slurm job array.
 
 pub mod algorithm;
 pub mod execution;
 pub mod fmu;
+pub mod gather;
 pub mod monolithic;
 pub mod observer;
 pub mod run;
 pub mod slave;
+pub mod slurm;
 pub mod sweep;
 pub mod system;

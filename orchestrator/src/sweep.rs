@@ -271,16 +271,14 @@ pub fn run_case(name: &str, opts: &RunOptions) -> CaseResult {
     }
 }
 
-/// Write a JSON summary of the results (atomically).
+/// Write the JSON summary of the results (atomically), as [`crate::gather`] writes it: no wall
+/// times, outputs relative to the summary's folder.
 pub fn write_summary(
     path: &Path,
     results: &[CaseResult],
 ) -> Result<(), crate::observer::ObserverError> {
-    let j = serde_json::to_vec_pretty(results).map_err(|e| crate::observer::ObserverError::Io {
-        file: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    AtomicFile::write_all(path, &j)
+    let dir = path.parent().unwrap_or(Path::new(""));
+    AtomicFile::write_all(path, &crate::gather::summary_bytes(dir, results))
 }
 
 /// The case index from `--case-index`: a number, or `env` for `SLURM_ARRAY_TASK_ID` /

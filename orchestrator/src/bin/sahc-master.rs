@@ -2,7 +2,8 @@
 //! pack an `.ssd` with its parameter sets and FMUs into an `.ssp`.
 //!
 //! Exit codes: 0 success, 2 bad input (arguments, system file, FMU, `--set`, checkpoint),
-//! 3 simulation failure (an FMU error, a discarded step, non-convergence, writing results).
+//! 3 simulation failure (an FMU error, a discarded step, non-convergence, writing results),
+//! 4 `sweep gather`: cases missing, failed or torn (named, with the resubmit command).
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
@@ -11,6 +12,9 @@ use orchestrator::run::{parse_endpoint, parse_set, RunOptions};
 use orchestrator::sweep;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+#[path = "../cli/slurm.rs"]
+mod slurm_cli;
 
 #[derive(Parser)]
 #[command(
@@ -85,9 +89,12 @@ enum Cmd {
         #[arg(long)]
         output: PathBuf,
     },
-    /// Run the cases of a sweep file (TOML or JSON) in parallel, or one of them.
+    /// Run the cases of a sweep file (TOML or JSON) in parallel, or one of them; or gather.
+    #[command(args_conflicts_with_subcommands = true)]
     Sweep {
-        file: PathBuf,
+        #[command(subcommand)]
+        sub: Option<slurm_cli::SweepSub>,
+        file: Option<PathBuf>,
         #[arg(long, default_value_t = 1)]
         threads: usize,
         /// Run only this case (0-based), or `env` for SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX.
@@ -96,6 +103,11 @@ enum Cmd {
         /// List the cases and exit.
         #[arg(long)]
         list: bool,
+    },
+    /// Run a sweep as a Slurm job array: submit, status, wait.
+    Slurm {
+        #[command(subcommand)]
+        cmd: slurm_cli::SlurmCmd,
     },
 }
 
@@ -225,12 +237,22 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             eprintln!("sahc-master: {} -> {}", ssd.display(), p.display());
             Ok(())
         }
+        Cmd::Slurm { cmd } => slurm_cli::slurm_main(cmd),
         Cmd::Sweep {
+            sub,
             file,
             threads,
             case_index,
             list,
         } => {
+            if let Some(sub) = sub {
+                return slurm_cli::sweep_sub(sub);
+            }
+            let file = file.ok_or_else(|| {
+                bad(anyhow::anyhow!(
+                    "sweep: a sweep file (or `sweep gather <output folder>`) expected"
+                ))
+            })?;
             let sw = sweep::read(&file).map_err(bad)?;
             let cases = sweep::expand(&file, &sw).map_err(bad)?;
             if list {
@@ -239,12 +261,11 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
                 }
                 return Ok(());
             }
-            let selected: Vec<(String, RunOptions)> = match case_index {
+            let selected: Vec<usize> = match case_index {
                 Some(ci) => {
                     let i = sweep::case_index(&ci).map_err(|e| bad(anyhow::anyhow!(e)))?;
-                    let c = cases
+                    cases
                         .get(i)
-                        .cloned()
                         .with_context(|| {
                             format!(
                                 "case index {i}: the sweep has {} cases (0..{})",
@@ -253,16 +274,13 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
                             )
                         })
                         .map_err(bad)?;
-                    vec![c]
+                    vec![i]
                 }
-                None => cases.clone(),
+                None => (0..cases.len()).collect(),
             };
-            let results = sweep::run_all(&selected, threads);
-            if selected.len() > 1 {
-                if let Some(p) = sweep::summary_path(&selected) {
-                    let _ = sweep::write_summary(&p, &results);
-                }
-            }
+            // the manifest, a record per case and (all cases) the summary, for `sweep gather`
+            let results = orchestrator::gather::run_recorded(&file, &cases, &selected, threads)
+                .map_err(|e| Fail(3, e.into()))?;
             let mut code = 0u8;
             for r in &results {
                 match &r.error {
