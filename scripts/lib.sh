@@ -63,8 +63,27 @@ has_python_venv() {
     return $rc
 }
 
+# True when the Slurm daemons and client commands are installed (slurm-wlm).
+has_slurm_cluster_tools() {
+    local c
+    for c in sbatch squeue scontrol scancel sinfo slurmctld slurmd; do
+        command -v "$c" >/dev/null 2>&1 || [ -x "/usr/sbin/$c" ] || return 1
+    done
+}
+
+# True when munged (the authentication daemon Slurm uses) is installed (munge).
+has_munged() {
+    command -v munged >/dev/null 2>&1 || [ -x /usr/sbin/munged ]
+}
+
+# Packages only the Slurm cluster test needs: without root or apt-get the set-up goes on
+# without them, and that test prints SKIP with the reason.
+SLURM_PACKAGES="slurm-wlm munge"
+
 # The Debian packages whose capability is missing, one per line.
 missing_system_packages() {
+    has_slurm_cluster_tools || echo slurm-wlm
+    has_munged || echo munge
     has_c_compiler || echo build-essential
     command -v pkg-config >/dev/null 2>&1 || echo pkg-config
     has_libclang || echo libclang-dev
@@ -81,8 +100,18 @@ ensure_system_packages() {
     local want
     mapfile -t want < <(missing_system_packages)
     if [ ${#want[@]} -eq 0 ]; then
-        echo "system packages: present (C compiler links, pkg-config, libclang for bindgen, python3 venv + ensurepip)"
+        echo "system packages: present (C compiler links, pkg-config, libclang for bindgen, python3 venv + ensurepip, Slurm daemons and clients, munged)"
         return
+    fi
+    if ! command -v apt-get >/dev/null 2>&1 || { [ "$(id -u)" != 0 ] && ! command -v sudo >/dev/null 2>&1; }; then
+        local p required=()
+        for p in "${want[@]}"; do
+            [[ " $SLURM_PACKAGES " == *" $p "* ]] || required+=("$p")
+        done
+        if [ ${#required[@]} -eq 0 ]; then
+            echo "system packages: present, except ${want[*]} (no root or no apt-get to install them): the Slurm cluster test will SKIP"
+            return
+        fi
     fi
     log "apt-get install ${want[*]}"
     command -v apt-get >/dev/null 2>&1 || die "missing ${want[*]} and no apt-get to install them"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # THE test command: set up what is missing, package every FMU, run every Rust test, and check
 # every packaged FMU with third-party tools (fmpy validate + simulate, libcosim).
-# Fresh Debian machine as root: installs libclang-dev etc. with apt-get and creates .venv;
+# Fresh Debian machine as root: installs libclang-dev, slurm-wlm, munge etc. with apt-get and creates .venv;
 # a second run skips both. Exits non-zero on the first failing stage, with a summary.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -37,6 +37,7 @@ stage "cargo test --workspace --release" cargo test --workspace --release
 stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" tests/python/check_fmus.py "$FMU_DIR"
 MASTER="$(target_dir)/release/sahc-master"
 stage "sahc-master binary" cargo build --release -p orchestrator --bin sahc-master
+stage "sweep as a Slurm job array on a single-node Slurm (submit, cancel, gather, resubmit)" ./tests/shell/slurm_cluster.sh "$MASTER" "$FMU_DIR"
 stage "libcosim vs sahc-master Jacobi (salvage OSP, 120 s)" "$VENV/bin/python" tests/python/libcosim_salvage.py "$FMU_DIR" "$MASTER"
 stage "fuzz smoke (cargo-fuzz, every target 15 s + committed regressions)" env SMOKE_SECONDS=15 ./scripts/fuzz.sh smoke
 stage "third-party FMUs (pythonfmu) in sahc-master vs fmpy/libcosim" "$VENV/bin/python" tests/python/check_thirdparty.py --master "$MASTER"
