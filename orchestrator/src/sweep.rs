@@ -21,6 +21,7 @@
 //! name = "tp12_seed1"               # output: <output_dir>/<name>.csv unless `output` is given
 //! seed = 1
 //! set = { "barge.tp" = 12.0 }
+//! record = ["wreck.heave"]          # optional: this case's own record list
 //! ```
 
 use crate::algorithm::{AlgorithmKind, StrongCoupling};
@@ -67,6 +68,8 @@ pub struct Case {
     pub stop: Option<f64>,
     pub step: Option<f64>,
     pub algorithm: Option<String>,
+    /// Variables this case records (default: the file's `record`).
+    pub record: Option<Vec<String>>,
 }
 
 /// A sweep file.
@@ -189,7 +192,15 @@ pub fn expand(path: &Path, sweep: &SweepFile) -> Result<Vec<(String, RunOptions)
             enabled: sweep.strong_coupling,
             ..StrongCoupling::default()
         };
-        o.record = record.clone();
+        o.record = match &c.record {
+            Some(list) => Some(
+                list.iter()
+                    .map(|s| parse_endpoint(s))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| err(format!("case {}: record: {e}", c.name)))?,
+            ),
+            None => record.clone(),
+        };
         o.record_every = sweep.record_every.unwrap_or(1);
         let mut sets: BTreeMap<String, String> = BTreeMap::new();
         for (k, v) in &sweep.set {

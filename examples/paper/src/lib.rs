@@ -3,12 +3,15 @@
 //!
 //! - [`cases`]: the experiments as cases (system variant, mode, overrides, durations).
 //! - [`runner`]: pack/load the systems, write the master sweep file, run the cases in parallel.
+//! - [`cluster`]: the cases as a sweep file for a cluster job array, and the results back from
+//!   its gathered output.
 //! - [`observer`]: the per-step metrics observer.
 //! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms).
 //! - [`report`]: CSV, `summary.json`, `report.md`; [`plot`]: SVG figures.
 //! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's).
 
 pub mod cases;
+pub mod cluster;
 pub mod metrics;
 pub mod observer;
 pub mod paper_values;

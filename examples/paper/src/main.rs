@@ -53,6 +53,15 @@ struct Cli {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Write the selected cases as `<out>/sweep_cluster.toml` for `sahc-master slurm submit`
+    /// (every base step of the columns the metrics need) and exit without running them.
+    #[arg(long, conflicts_with = "from_gathered")]
+    cluster_sweep: bool,
+    /// Build the results folder from the gathered cluster output `<out>/cluster-runs` (after
+    /// `sahc-master sweep gather`) instead of running the cases; same case options as for
+    /// `--cluster-sweep`.
+    #[arg(long)]
+    from_gathered: bool,
 }
 
 fn main() -> Result<()> {
@@ -89,6 +98,16 @@ fn main() -> Result<()> {
     for (v, why) in &systems.missing {
         eprintln!("paper: system {v:?} not available: {why}");
     }
+    if cli.cluster_sweep {
+        let (p, n) = paper::cluster::write_cluster_sweep(&cli.out, &systems, &list, cli.step)?;
+        eprintln!(
+            "paper: {n} cases -> {}\n  sahc-master slurm submit {}\n  sahc-master slurm wait <job> && sahc-master sweep gather {}\n  then this command with --from-gathered instead of --cluster-sweep",
+            p.display(),
+            p.display(),
+            cli.out.join(paper::cluster::RUNS_DIR).display()
+        );
+        return Ok(());
+    }
     let opts = runner::write_sweep(&cli.out, &systems, &list, cli.step)?;
     let threads = cli.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
@@ -102,6 +121,18 @@ fn main() -> Result<()> {
         list.iter().map(|c| c.cost()).sum::<f64>(),
         cli.out.display()
     );
+    if cli.from_gathered {
+        // the cases ran elsewhere: wall time = the tasks' own, summed (as on one thread)
+        let results = paper::cluster::results_from_gathered(&cli.out, &systems, &list, cli.step)?;
+        let wall: f64 = results.iter().map(|r| r.wall_s).sum();
+        paper::report::write_all(&cli.out, &plan, &results, &systems, wall, 1)?;
+        eprintln!(
+            "paper: {} gathered cases (the second phase, beyond_*, is not part of a cluster sweep); see {}/report.md",
+            results.len(),
+            cli.out.display()
+        );
+        return Ok(());
+    }
     let mut results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);
     // beyond the paper, second phase: the noise-level cases with the best Kalman configuration
     let want_beyond = cli.only.as_ref().is_none_or(|p| {

@@ -125,6 +125,7 @@ pub fn write_sweep_named(
             stop: Some(c.stop_s),
             step: None,
             algorithm: None,
+            record: None,
         });
     }
     let path = out_dir.join(file);
@@ -210,7 +211,8 @@ pub struct CaseResult {
     pub series: BTreeMap<String, Vec<f64>>,
 }
 
-fn variables_to_record(slaves: &[Box<dyn Slave>]) -> Vec<(String, String)> {
+/// The variables a case records for [`CaseObserver`] (those of its system's instances).
+pub fn variables_to_record(slaves: &[Box<dyn Slave>]) -> Vec<(String, String)> {
     let mut rec = Vec::new();
     for s in slaves {
         let inst = s.instance_name().to_string();
