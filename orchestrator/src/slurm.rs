@@ -335,9 +335,12 @@ pub fn tasks(job: &str) -> Result<Vec<TaskState>, SlurmError> {
     }
 }
 
+/// A task still in the queue: its id (`<job>_<task>`) and state.
+pub type QueuedTask = (String, String);
+
 /// The tasks of a job still in the queue (`squeue --array --jobs <job>`): `<id> <state>` lines;
 /// empty once every task has ended.
-pub fn queued(job: &str) -> Result<Vec<(String, String)>, SlurmError> {
+pub fn queued(job: &str) -> Result<Vec<QueuedTask>, SlurmError> {
     check_job_id(job)?;
     let args = vec![
         "--noheader".into(),
@@ -377,7 +380,7 @@ pub fn wait(
     job: &str,
     poll_s: f64,
     timeout_s: Option<f64>,
-    progress: &mut dyn FnMut(&[(String, String)]),
+    progress: &mut dyn FnMut(&[QueuedTask]),
 ) -> Result<(), SlurmError> {
     let t0 = std::time::Instant::now();
     let mut first = true;

@@ -64,7 +64,7 @@ pub fn write_cluster_sweep(
         let Some((ssp, sys)) = systems.loaded.get(&c.variant) else {
             continue;
         };
-        if !columns.contains_key(&c.variant) {
+        if let std::collections::btree_map::Entry::Vacant(slot) = columns.entry(c.variant) {
             let slaves = orchestrator::run::instantiate(sys)
                 .map_err(|e| anyhow!("{}: {e}", ssp.display()))?;
             let mut rec: Vec<String> = variables_to_record(&slaves)
@@ -74,7 +74,7 @@ pub fn write_cluster_sweep(
             if sys.components.iter().any(|c| c.name == "slings") {
                 rec.push(STATIC_TENSION.into());
             }
-            columns.insert(c.variant, rec);
+            slot.insert(rec);
         }
         let present = |k: &str| {
             k.split_once('.')
