@@ -13,6 +13,9 @@
 //! calculated parameters the `<InitialUnknowns>` entry supplies them.
 //!
 //! Errors name the file, the line and what was expected.
+//!
+//! Bounded for files from other vendors: elements nest at most [`MAX_DEPTH`] deep (vendor
+//! annotations included), and the tree is dropped without recursion.
 
 use crate::types::*;
 use crate::units::BaseUnit;
@@ -99,6 +102,9 @@ pub fn line_of(xml: &str, pos: usize) -> usize {
         + 1
 }
 
+/// Deepest element nesting accepted (the root is depth 1); FMI 2.0 itself nests 5 deep.
+pub const MAX_DEPTH: usize = 256;
+
 #[derive(Debug)]
 struct Elem {
     name: String,
@@ -106,6 +112,16 @@ struct Elem {
     children: Vec<Elem>,
     /// Byte offset of the end of the start tag (for line numbers).
     pos: usize,
+}
+
+impl Drop for Elem {
+    /// Without recursion: a deep tree must not exhaust the stack while it is freed.
+    fn drop(&mut self) {
+        let mut pending = std::mem::take(&mut self.children);
+        while let Some(mut e) = pending.pop() {
+            pending.append(&mut e.children);
+        }
+    }
 }
 
 impl Elem {
@@ -178,6 +194,14 @@ fn read_tree(file: &str, xml: &str) -> Result<Elem, ParseError> {
             }
         };
         match ev {
+            Event::Start(_) | Event::Empty(_) if stack.len() >= MAX_DEPTH => {
+                return Err(err(
+                    file,
+                    xml,
+                    pos,
+                    format!("elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"),
+                ))
+            }
             Event::Start(e) => stack.push(elem_of(file, xml, &e, pos.saturating_sub(1))?),
             Event::Empty(e) => {
                 let el = elem_of(file, xml, &e, pos.saturating_sub(1))?;

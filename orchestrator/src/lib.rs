@@ -9,11 +9,14 @@
 //! [`run`] ties a system file to a recorded run; [`sweep`] runs many.
 
 pub mod algorithm;
+pub mod archive;
 pub mod execution;
 pub mod fmu;
+pub mod input;
 pub mod monolithic;
 pub mod observer;
 pub mod run;
+pub mod scratch;
 pub mod slave;
 pub mod sweep;
 pub mod system;

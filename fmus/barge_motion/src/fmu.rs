@@ -167,6 +167,17 @@ impl Record {
     }
 }
 
+/// Ranges of the parameters (also checked on a restored state, [`crate::restore`]).
+pub const LIMITS: crate::restore::Limits = crate::restore::Limits {
+    lead_s: (-1e6, 1e6),
+    hs_m: (0.0, 30.0),
+    tp_s: (1.0, 40.0),
+    gamma: (1.0, 20.0),
+    duration_s: (1e-3, 1e7),
+    synthesis_step_s: (1e-4, 10.0),
+    max_samples: 1 << 24,
+};
+
 /// The FMU model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BargeMotion {
@@ -221,7 +232,7 @@ impl BargeMotion {
 
     /// Read and check the parameters.
     pub fn read_config(values: &Values, resource_dir: Option<&Path>) -> Result<Config, ModelError> {
-        let lead_s = finite_in("lead", values.real(vr::LEAD), -1e6, 1e6, "s")?;
+        let lead_s = finite_in("lead", values.real(vr::LEAD), LIMITS.lead_s.0, LIMITS.lead_s.1, "s")?;
         let source = match values.integer(vr::SOURCE) {
             0 => {
                 let preset = values.integer(vr::PRESET);
@@ -229,9 +240,9 @@ impl BargeMotion {
                 let (sea, seed) = match preset {
                     0 => {
                         let sea = SeaState {
-                            hs_m: finite_in("hs", values.real(vr::HS), 0.0, 30.0, "m")?,
-                            tp_s: finite_in("tp", values.real(vr::TP), 1.0, 40.0, "s")?,
-                            gamma: finite_in("gamma", values.real(vr::GAMMA), 1.0, 20.0, "")?,
+                            hs_m: finite_in("hs", values.real(vr::HS), LIMITS.hs_m.0, LIMITS.hs_m.1, "m")?,
+                            tp_s: finite_in("tp", values.real(vr::TP), LIMITS.tp_s.0, LIMITS.tp_s.1, "s")?,
+                            gamma: finite_in("gamma", values.real(vr::GAMMA), LIMITS.gamma.0, LIMITS.gamma.1, "")?,
                         };
                         (sea, seed_param as i64 as u64)
                     }
@@ -249,16 +260,22 @@ impl BargeMotion {
                         (p.sea, seed)
                     }
                 };
-                let duration_s = finite_in("duration", values.real(vr::DURATION), 1e-3, 1e7, "s")?;
+                let duration_s = finite_in(
+                    "duration",
+                    values.real(vr::DURATION),
+                    LIMITS.duration_s.0,
+                    LIMITS.duration_s.1,
+                    "s",
+                )?;
                 let dt_s = finite_in(
                     "synthesis_step",
                     values.real(vr::SYNTHESIS_STEP),
-                    1e-4,
-                    10.0,
+                    LIMITS.synthesis_step_s.0,
+                    LIMITS.synthesis_step_s.1,
                     "s",
                 )?;
                 match sample_count(duration_s, dt_s) {
-                    Some(n) if n <= (1 << 24) => {}
+                    Some(n) if n <= LIMITS.max_samples => {}
                     _ => {
                         return Err(ModelError::Error(format!(
                             "duration/synthesis_step: expected 4 to 16,777,216 samples, found {duration_s} s / {dt_s} s"
@@ -489,5 +506,9 @@ impl Model for BargeMotion {
         _log: &mut dyn Log,
     ) -> Result<(), ModelError> {
         self.write_outputs(values, t + h)
+    }
+
+    fn validate_restored(&mut self, _values: &Values) -> Result<(), ModelError> {
+        self.check_restored()
     }
 }

@@ -14,6 +14,7 @@ pub mod fmu;
 pub mod interp;
 pub mod rao;
 pub mod replay;
+pub mod restore;
 pub mod sea;
 pub mod synth;
 

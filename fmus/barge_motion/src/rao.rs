@@ -79,6 +79,8 @@ fn unwrap_phase(p: &mut [f64]) {
 /// the long-wave pitch limit ω²/g below the table finite: a table starting at ω = 1e200 gave an
 /// infinite pitch RAO (resource_readers fuzz target, crash-90a8a5dd).
 pub const MAX_OMEGA_RAD_S: f64 = 1e3;
+/// Largest RAO table file read [bytes] (the shipped one has 3 kB).
+pub const MAX_FILE_BYTES: u64 = 4 << 20;
 /// Largest RAO amplitude accepted (|heave| [m/m], |pitch| [rad/m]).
 pub const MAX_AMPLITUDE: f64 = 1e3;
 /// Largest |phase| accepted [rad].
@@ -90,7 +92,7 @@ impl RaoTable {
     pub fn from_csv(path: impl AsRef<Path>) -> Result<Self, RaoError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| RaoError::Io {
+        let text = fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| RaoError::Io {
             file: file.clone(),
             reason: e.to_string(),
         })?;
@@ -124,7 +126,8 @@ impl RaoTable {
             idx[k] = col(n).ok_or_else(|| {
                 ferr(
                     hline + 1,
-                    format!("missing column '{n}' (header: {header})"),
+                    // The header is not echoed: the file may be any file at all.
+                    format!("missing column '{n}' in the header ({} columns)", names.len()),
                 )
             })?;
         }
@@ -133,7 +136,10 @@ impl RaoTable {
         if c_omega.is_none() && c_period.is_none() {
             return Err(ferr(
                 hline + 1,
-                format!("missing column 'omega_rad_s' (or 'period_s') (header: {header})"),
+                format!(
+                    "missing column 'omega_rad_s' (or 'period_s') in the header ({} columns)",
+                    names.len()
+                ),
             ));
         }
         let mut rows: Vec<[f64; 5]> = Vec::new();

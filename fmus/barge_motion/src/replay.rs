@@ -21,6 +21,8 @@ use std::path::Path;
 pub const MAX_ABS_TIME_S: f64 = 1e9;
 /// Largest |heave| [m], |pitch| [rad] or |wave| [m] accepted.
 pub const MAX_ABS_VALUE: f64 = 1e6;
+/// Largest series file read [bytes] (about 6 million rows).
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
 /// Smallest time step between two samples accepted [s].
 pub const MIN_TIME_STEP_S: f64 = 1e-9;
 
@@ -76,7 +78,7 @@ impl ReplaySeries {
     pub fn from_csv(path: impl AsRef<Path>) -> Result<Self, ReplayError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ReplayError::Io {
+        let text = fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| ReplayError::Io {
             file: file.clone(),
             reason: e.to_string(),
         })?;
@@ -110,7 +112,11 @@ impl ReplaySeries {
                 ferr(
                     hl + 1,
                     n,
-                    format!("missing column (header is '{header}', expected time,heave,pitch)"),
+                    // The header is not echoed: the file may be any file at all.
+                    format!(
+                        "missing column (the header has {} columns, expected time,heave,pitch)",
+                        names.len()
+                    ),
                 )
             })?;
         }

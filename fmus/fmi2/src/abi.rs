@@ -14,7 +14,7 @@
 use crate::describe::{described, type_name, Described};
 use crate::guard::{discard, error, from_model, guard, refuse, Fail, Res};
 use crate::instance::{
-    deserialize_snapshot, serialize_snapshot, time_tolerance, Clock, FmuState, Instance, Snapshot,
+    check_snapshot, deserialize_snapshot, serialize_snapshot, time_tolerance, Clock, FmuState, Instance, Snapshot,
 };
 use crate::log::{c_text, orphan, status_category, Logger};
 use crate::model::{InstantiateContext, Model, Values};
@@ -991,8 +991,10 @@ pub unsafe extern "C" fn serialize_fmu_state<M: Model>(
     }
 }
 
-/// `fmi2DeSerializeFMUstate`: the bytes must start with this layer's magic and this FMU's GUID.
-/// If `*FMUstate` is non-null it is a state returned earlier and is overwritten in place.
+/// `fmi2DeSerializeFMUstate`: the bytes must start with this layer's magic and this FMU's GUID
+/// and pass the checksum; the restored model then goes through the same checks as at
+/// instantiation ([`check_snapshot`], [`Model::validate_restored`]). A new state is always
+/// allocated (FMI 2.0 sect. 2.1.8): whatever `*FMUstate` held on entry is not touched.
 pub unsafe extern "C" fn de_serialize_fmu_state<M: Model>(
     c: fmi2Component,
     serialized_state: *const fmi2Byte,
@@ -1009,7 +1011,7 @@ pub unsafe extern "C" fn de_serialize_fmu_state<M: Model>(
             } else {
                 slice(serialized_state as *const u8, size, "serializedState[]")?
             };
-            let snapshot: Snapshot<M> =
+            let mut snapshot: Snapshot<M> =
                 deserialize_snapshot(bytes, &inst.desc.guid).map_err(error)?;
             if !restorable(snapshot.state) {
                 return Err(error(format!(
@@ -1017,19 +1019,15 @@ pub unsafe extern "C" fn de_serialize_fmu_state<M: Model>(
                     snapshot.state.name()
                 )));
             }
-            let existing = (*fmu_state) as *mut FmuState<M>;
-            match existing.as_mut() {
-                Some(s) => {
-                    s.snapshot = snapshot;
-                    s.serialized = None;
-                }
-                None => {
-                    *fmu_state = Box::into_raw(Box::new(FmuState {
-                        snapshot,
-                        serialized: None,
-                    })) as fmi2FMUstate;
-                }
-            }
+            check_snapshot(&snapshot, &inst.desc.md).map_err(error)?;
+            snapshot
+                .model
+                .validate_restored(&snapshot.values)
+                .map_err(|e| error(format!("serialized state refused: {e}")))?;
+            *fmu_state = Box::into_raw(Box::new(FmuState {
+                snapshot,
+                serialized: None,
+            })) as fmi2FMUstate;
             Ok(fmi2OK)
         })
     }

@@ -82,10 +82,20 @@ pub struct FmuState<M: Model> {
 
 /// Magic at the start of a serialised FMU state.
 pub const STATE_MAGIC: &[u8; 8] = b"RSFMI2ST";
-/// Format version of the serialised FMU state.
-pub const STATE_FORMAT: u32 = 1;
+/// Format version of the serialised FMU state (2: with a body length and a SHA-256).
+pub const STATE_FORMAT: u32 = 2;
 
-/// Serialise: magic, format (u32 LE), GUID length (u32 LE), GUID bytes, postcard(snapshot).
+fn sha256(parts: &[&[u8]]) -> [u8; 32] {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    for p in parts {
+        h.update(p);
+    }
+    h.finalize().into()
+}
+
+/// Serialise: magic, format (u32 LE), GUID length (u32 LE), GUID bytes, body length (u64 LE),
+/// SHA-256 of everything before it and of the body, body = postcard(snapshot).
 pub fn serialize_snapshot<M: Model>(s: &Snapshot<M>, guid: &str) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     out.extend_from_slice(STATE_MAGIC);
@@ -96,11 +106,17 @@ pub fn serialize_snapshot<M: Model>(s: &Snapshot<M>, guid: &str) -> Result<Vec<u
     out.extend_from_slice(g);
     let body =
         postcard::to_stdvec(s).map_err(|e| format!("cannot serialise the FMU state: {e}"))?;
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    let sum = sha256(&[&out, &body]);
+    out.extend_from_slice(&sum);
     out.extend_from_slice(&body);
     Ok(out)
 }
 
 /// Inverse of [`serialize_snapshot`]; every mismatch is a message saying what was expected.
+/// The checksum is verified before the body is decoded, so a damaged byte anywhere is
+/// refused; what a well-formed body holds is checked by [`check_snapshot`] and the model's
+/// [`Model::validate_restored`].
 pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapshot<M>, String> {
     let head = |r: std::ops::Range<usize>| {
         bytes
@@ -124,14 +140,30 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
         ));
     }
     let glen = u32_at(12)? as usize;
-    let g = head(16..16 + glen)?;
+    let gend = 16usize
+        .checked_add(glen)
+        .ok_or_else(|| "serialized state: GUID length out of range".to_string())?;
+    let g = head(16..gend)?;
+    let mut lb = [0u8; 8];
+    lb.copy_from_slice(head(gend..gend + 8)?);
+    let body_len = u64::from_le_bytes(lb);
+    let sum = head(gend + 8..gend + 40)?;
+    let body = &bytes[(gend + 40).min(bytes.len())..];
+    if body.len() as u64 != body_len {
+        return Err(format!(
+            "serialized state: body of {} bytes, the header says {body_len}",
+            body.len()
+        ));
+    }
+    if sha256(&[&bytes[..gend + 8], body]) != sum {
+        return Err("serialized state is damaged: checksum (SHA-256) mismatch".into());
+    }
     if g != guid.as_bytes() {
         return Err(format!(
             "serialized state belongs to FMU GUID {}, this FMU is {guid}",
             String::from_utf8_lossy(g)
         ));
     }
-    let body = bytes.get(16 + glen..).unwrap_or(&[]);
     let (s, rest): (Snapshot<M>, &[u8]) =
         postcard::take_from_bytes(body).map_err(|e| format!("serialized state is corrupt: {e}"))?;
     if !rest.is_empty() {
@@ -141,6 +173,48 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
         ));
     }
     Ok(s)
+}
+
+/// What every restored state must satisfy, whatever the model: a value store of the shape
+/// the description gives, finite times, and a clock that can advance.
+pub fn check_snapshot<M: Model>(s: &Snapshot<M>, md: &modeldesc::ModelDescription) -> Result<(), String> {
+    let want = Values::from_description(md);
+    let shape = |v: &Values| {
+        [
+            v.reals.len(),
+            v.integers.len(),
+            v.booleans.len(),
+            v.strings.len(),
+        ]
+    };
+    if shape(&s.values) != shape(&want) {
+        return Err(format!(
+            "serialized state: value store of {:?} (Real, Integer, Boolean, String), this FMU has {:?}",
+            shape(&s.values),
+            shape(&want)
+        ));
+    }
+    let Clock { base, h, n } = s.clock;
+    if !(base.is_finite() && h.is_finite() && h >= 0.0 && s.clock.now().is_finite()) {
+        return Err(format!(
+            "serialized state: time {base} s + {n} x {h} s is not a finite communication point"
+        ));
+    }
+    if !s.start_time.is_finite() || s.stop_time.is_some_and(|t| !t.is_finite()) {
+        return Err(format!(
+            "serialized state: start time {} s / stop time {:?} s not finite",
+            s.start_time, s.stop_time
+        ));
+    }
+    if let Some(stop) = s.stop_time {
+        if s.clock.now() > stop + time_tolerance(stop) {
+            return Err(format!(
+                "serialized state: time {} s is past its stop time {stop} s",
+                s.clock.now()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// An FMU instance.

@@ -17,6 +17,7 @@ pub mod describe;
 pub mod guard;
 pub mod instance;
 pub mod log;
+pub mod resource;
 pub mod model;
 pub mod state;
 pub mod types;

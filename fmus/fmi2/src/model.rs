@@ -187,6 +187,15 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         log: &mut dyn Log,
     ) -> Result<(), ModelError>;
 
+    /// Check a model restored by `fmi2DeSerializeFMUstate` (bytes from a file, possibly
+    /// someone else's) as strictly as `instantiate` and `exit_initialization` check theirs:
+    /// sizes within the same bounds, parameters in range, tables valid. `values` is the
+    /// restored value store. A model whose serialised state holds sizes, tables or
+    /// configuration must override this; the default accepts.
+    fn validate_restored(&mut self, _values: &Values) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     /// Optional hook when outputs must be refreshed after inputs change in Initialization or
     /// after `fmi2SetReal` in StepComplete (for feedthrough outputs). Default: nothing.
     fn update_outputs(&mut self, _values: &mut Values, _t: f64) -> Result<(), ModelError> {

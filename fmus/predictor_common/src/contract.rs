@@ -77,6 +77,12 @@ pub trait Predictor: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Predict `[heave_m, pitch_rad]` at `t_s + horizon_s` from `window` (oldest first, the
     /// last element is the sample at t_s, `window.len() == history_len()`).
     fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError>;
+    /// Check a predictor restored from a serialised FMU state against the bounds that
+    /// [`Predictor::load`] and [`Predictor::configure`] apply (weights sizes, shapes). A
+    /// predictor whose state holds sizes or tables must override this; the default accepts.
+    fn check_restored(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
 }
 
 /// The variable table of predictor `P` (the contract head plus its extra parameters).
@@ -233,6 +239,35 @@ fn validate(values: &Values, n_extra: usize) -> Result<Config, ModelError> {
 impl<P: Predictor> Model for PredictorFmu<P> {
     fn description() -> ModelDescription {
         describe::<P>()
+    }
+
+    fn validate_restored(&mut self, _values: &Values) -> Result<(), ModelError> {
+        let bad = |m: String| ModelError::Error(format!("{}: restored state: {m}", P::MODEL_IDENTIFIER));
+        self.predictor.check_restored()?;
+        let need = self.predictor.history_len();
+        if !self.history.is_consistent() || (self.history.capacity() != 1 && self.history.capacity() != need) {
+            return Err(bad(format!(
+                "history of capacity {} holding {} samples, expected capacity {need}",
+                self.history.capacity(),
+                self.history.len()
+            )));
+        }
+        if !(self.t0_s.is_finite()) {
+            return Err(bad(format!("t0 = {} s, expected finite", self.t0_s)));
+        }
+        if !(self.sample_period_s.is_finite() && self.sample_period_s >= 1e-3) {
+            return Err(bad(format!(
+                "sample_period = {} s, expected a finite value >= 0.001 s",
+                self.sample_period_s
+            )));
+        }
+        if !(0.0..=MAX_HORIZON_S).contains(&self.horizon_s) {
+            return Err(bad(format!(
+                "horizon = {} s, expected 0..={MAX_HORIZON_S} s",
+                self.horizon_s
+            )));
+        }
+        Ok(())
     }
 
     fn instantiate(

@@ -27,6 +27,7 @@
 
 pub mod contract;
 pub mod history;
+pub mod restore;
 pub mod testing;
 pub mod weights;
 

@@ -14,6 +14,8 @@ use std::path::Path;
 /// bounded before any size arithmetic or allocation (an unbounded `hidden` overflowed
 /// `4 * hidden`, found by the resource_readers fuzz target).
 pub const MAX_SIZE: usize = 1 << 20;
+/// Largest weights file read [bytes] (the shipped ones are below 1 MB).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
 
 /// A weights file problem, with the file and what was expected.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,7 +30,8 @@ impl std::error::Error for WeightsError {}
 
 /// Read a whole weights file; the error names the path.
 pub fn read(path: &Path) -> Result<Vec<u8>, WeightsError> {
-    std::fs::read(path).map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))
+    fmi2_export::resource::read_bytes(path, MAX_FILE_BYTES)
+        .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))
 }
 
 /// A parsed safetensors file whose `format` tag has been checked.

@@ -14,6 +14,7 @@
 #![deny(unsafe_code)]
 
 pub mod net;
+pub mod restore;
 
 pub use net::{LstmNet, WeightsError};
 
@@ -76,6 +77,10 @@ impl Predictor for Lstm {
 
     fn history_len(&self) -> usize {
         self.net.window
+    }
+
+    fn check_restored(&self) -> Result<(), ModelError> {
+        self.net.check_restored().map_err(ModelError::Error)
     }
 
     fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError> {

@@ -19,6 +19,7 @@
 #![deny(unsafe_code)]
 
 pub mod net;
+pub mod restore;
 
 pub use net::{LstmState, StreamNet, WeightsError};
 
@@ -141,6 +142,16 @@ impl Predictor for LstmStream {
 
     fn history_len(&self) -> usize {
         self.net.warmup
+    }
+
+    fn check_restored(&self) -> Result<(), ModelError> {
+        let nets = std::iter::once(&self.net).chain(self.sets.iter().flatten());
+        for n in nets {
+            n.check_restored().map_err(ModelError::Error)?;
+        }
+        self.state
+            .check_restored(self.net.hidden)
+            .map_err(ModelError::Error)
     }
 
     fn on_sample(&mut self, sample: [f64; 2]) {

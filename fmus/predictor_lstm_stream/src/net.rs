@@ -75,6 +75,10 @@ pub struct LstmState {
 }
 
 impl LstmState {
+    /// Length of the gate scratch (4·hidden).
+    pub fn gates_len(&self) -> usize {
+        self.gates.len()
+    }
     /// h = c = 0 for a network with `hidden` cells.
     pub fn zeros(hidden: usize) -> Self {
         LstmState {

@@ -21,6 +21,15 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
+    /// Change the limits on unpacked archives: bytes=N (one archive, uncompressed),
+    /// entries=N, ratio=N (uncompressed/compressed per member), live=N (all archives unpacked
+    /// at one time); sizes take K, M, G. Defaults: see the orchestrator README.
+    #[arg(long, global = true, value_name = "KEY=N,...")]
+    archive_limits: Option<String>,
+    /// Accept FMUs that an .ssp names outside itself (absolute, `..`, or by name in
+    /// $SAHC_FMU_DIR).
+    #[arg(long, global = true)]
+    allow_external_fmus: bool,
 }
 
 #[derive(Subcommand)]
@@ -119,6 +128,25 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    // Unpacked archives and temporary outputs go away on every exit path, and on SIGINT,
+    // SIGTERM, SIGHUP.
+    let _cleanup = orchestrator::scratch::CleanupGuard;
+    if let Err(e) = orchestrator::scratch::install_signal_cleanup() {
+        eprintln!("sahc-master: error: cannot install signal handlers: {e}");
+        return ExitCode::from(3);
+    }
+    let mut policy = orchestrator::archive::policy();
+    policy.allow_external_fmus = cli.allow_external_fmus;
+    if let Some(spec) = &cli.archive_limits {
+        match policy.limits.parse_overrides(spec) {
+            Ok(l) => policy.limits = l,
+            Err(e) => {
+                eprintln!("sahc-master: error: --archive-limits: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    orchestrator::archive::set_policy(policy);
     match real_main(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Fail(code, e)) => {

@@ -154,6 +154,10 @@ pub type FnSerializeFMUstate =
     unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
 pub type FnDeSerializeFMUstate =
     unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
+/// `fmi2GetRealStatus(c, kind, &value)`.
+pub type FnGetRealStatus = unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Real) -> fmi2Status;
+/// `fmi2StatusKind` `fmi2LastSuccessfulTime`.
+pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
 pub type FnDoStep =
     unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
 
@@ -185,4 +189,6 @@ pub struct Fmi2Api {
     pub serialized_fmu_state_size: Option<FnSerializedFMUstateSize>,
     pub serialize_fmu_state: Option<FnSerializeFMUstate>,
     pub deserialize_fmu_state: Option<FnDeSerializeFMUstate>,
+    /// Optional (used to check a restored state's time).
+    pub get_real_status: Option<FnGetRealStatus>,
 }

@@ -8,6 +8,7 @@
 //! per instance; the last ones are attached to the error of a failing call.
 
 pub mod ffi;
+mod once;
 
 use crate::slave::{check_len, LogMessage, Slave, SlaveError, StateHandle, StepOutcome};
 use ffi::*;
@@ -59,8 +60,9 @@ fn fmt_msgs(m: &[String]) -> String {
 pub struct FmuLibrary {
     /// The `.fmu` file (or directory) it came from, for messages.
     pub source: PathBuf,
-    /// Unpack directory (removed on drop) — `None` when loaded from an unpacked directory.
-    _dir: Option<tempfile::TempDir>,
+    /// Unpack directory in the private scratch directory (removed on drop) — `None` when
+    /// loaded from an unpacked directory.
+    _dir: Option<crate::archive::Extracted>,
     root: PathBuf,
     md: Arc<ModelDescription>,
     api: Fmi2Api,
@@ -71,37 +73,22 @@ pub struct FmuLibrary {
 unsafe impl Send for FmuLibrary {}
 unsafe impl Sync for FmuLibrary {}
 
-/// Unpack a zip archive into `dir`, refusing entries that escape it.
-fn unpack(file: &Path, dir: &Path) -> Result<(), FmuError> {
+/// Unpack a zip archive into a private directory, within the archive limits
+/// ([`crate::archive`]), refusing entries that escape it.
+fn unpack(file: &Path) -> Result<crate::archive::Extracted, FmuError> {
     let err = |m: String| FmuError::Archive {
         file: file.to_path_buf(),
         message: m,
     };
+    let meta = std::fs::metadata(file).map_err(|e| err(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(err("not a regular file".into()));
+    }
     let f = std::fs::File::open(file).map_err(|e| err(e.to_string()))?;
     let mut zip =
         zip::ZipArchive::new(std::io::BufReader::new(f)).map_err(|e| err(e.to_string()))?;
-    for i in 0..zip.len() {
-        let mut entry = zip.by_index(i).map_err(|e| err(e.to_string()))?;
-        let Some(rel) = entry.enclosed_name() else {
-            return Err(err(format!(
-                "entry {:?} escapes the archive root",
-                entry.name()
-            )));
-        };
-        let out = dir.join(rel);
-        if entry.is_dir() {
-            std::fs::create_dir_all(&out).map_err(|e| err(format!("{}: {e}", out.display())))?;
-        } else {
-            if let Some(p) = out.parent() {
-                std::fs::create_dir_all(p).map_err(|e| err(format!("{}: {e}", p.display())))?;
-            }
-            let mut w =
-                std::fs::File::create(&out).map_err(|e| err(format!("{}: {e}", out.display())))?;
-            std::io::copy(&mut entry, &mut w)
-                .map_err(|e| err(format!("{}: {e}", out.display())))?;
-        }
-    }
-    Ok(())
+    let limits = crate::archive::policy().limits;
+    crate::archive::extract(&mut zip, "fmu-", &limits).map_err(err)
 }
 
 /// `file:///...` URI of a directory, percent-encoding what is not unreserved.
@@ -137,14 +124,7 @@ impl FmuLibrary {
         let (dir, root) = if path.is_dir() {
             (None, path.to_path_buf())
         } else {
-            let dir = tempfile::Builder::new()
-                .prefix("sahc-fmu-")
-                .tempdir()
-                .map_err(|e| FmuError::Archive {
-                    file: path.to_path_buf(),
-                    message: format!("temp dir: {e}"),
-                })?;
-            unpack(path, dir.path())?;
+            let dir = unpack(path)?;
             let root = dir.path().to_path_buf();
             (Some(dir), root)
         };
@@ -152,11 +132,20 @@ impl FmuLibrary {
             Some(m) => m,
             None => {
                 let mdp = root.join("modelDescription.xml");
-                let xml = std::fs::read_to_string(&mdp).map_err(|_| {
-                    FmuError::MissingModelDescription {
-                        file: path.to_path_buf(),
+                let xml = match crate::input::read_text(&mdp, crate::input::MAX_TEXT_BYTES) {
+                    Ok(x) => x,
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                        return Err(FmuError::MissingModelDescription {
+                            file: path.to_path_buf(),
+                        })
                     }
-                })?;
+                    Err(e) => {
+                        return Err(FmuError::ModelDescription {
+                            file: path.to_path_buf(),
+                            message: e.to_string(),
+                        })
+                    }
+                };
                 modeldesc::from_xml(&path.display().to_string(), &xml).map_err(|e| {
                     FmuError::ModelDescription {
                         file: path.to_path_buf(),
@@ -265,6 +254,7 @@ fn resolve(lib: &libloading::Library, file: &Path) -> Result<Fmi2Api, FmuError> 
         serialized_fmu_state_size: opt(lib, "fmi2SerializedFMUstateSize"),
         serialize_fmu_state: opt(lib, "fmi2SerializeFMUstate"),
         deserialize_fmu_state: opt(lib, "fmi2DeSerializeFMUstate"),
+        get_real_status: opt(lib, "fmi2GetRealStatus"),
     })
 }
 
@@ -324,6 +314,8 @@ pub struct FmuSlave {
     /// Set after an fmi2Fatal: only fmi2FreeInstance is allowed then.
     poisoned: bool,
     bool_buf: Vec<fmi2Boolean>,
+    /// Held while the instance lives when the FMU is `canBeInstantiatedOnlyOncePerProcess`.
+    _once: Option<once::OnlyOnce>,
 }
 
 // An FMI instance may be moved between threads as long as calls do not overlap (FMI 2.0
@@ -336,6 +328,21 @@ impl FmuSlave {
             file: lib.source.clone(),
             instance: instance.into(),
         })?;
+        let only_once = if lib.md.co_simulation.can_be_instantiated_only_once_per_process {
+            Some(
+                once::OnlyOnce::acquire(&lib.md.guid, instance).map_err(|other| {
+                    FmuError::Instantiate {
+                        file: lib.source.clone(),
+                        instance: instance.into(),
+                        messages: vec![format!(
+                            "the FMU is canBeInstantiatedOnlyOncePerProcess and instance {other} of it exists in this process"
+                        )],
+                    }
+                })?,
+            )
+        } else {
+            None
+        };
         let guid = CString::new(lib.md.guid.clone()).unwrap_or_default();
         let res = CString::new(file_uri(&lib.root.join("resources"))).unwrap_or_default();
         let sink = Box::new(LogSink {
@@ -382,6 +389,7 @@ impl FmuSlave {
             states: Vec::new(),
             poisoned: false,
             bool_buf: Vec::new(),
+            _once: only_once,
         })
     }
 
@@ -757,6 +765,16 @@ impl Slave for FmuSlave {
             });
         }
         Ok(self.store_state(st))
+    }
+    fn time(&mut self) -> Option<f64> {
+        let f = self.lib.api.get_real_status?;
+        if self.poisoned {
+            return None;
+        }
+        let mut t = f64::NAN;
+        // SAFETY: live instance; t is a valid out-pointer.
+        let s = unsafe { f(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        (s == FMI2_OK).then_some(t)
     }
     fn terminate(&mut self) -> Result<(), SlaveError> {
         self.guard("fmi2Terminate")?;

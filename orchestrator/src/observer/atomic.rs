@@ -40,6 +40,8 @@ impl AtomicFile {
                     format!("cannot create a temporary file in {}: {e}", dir.display()),
                 )
             })?;
+        // Removed on SIGINT / SIGTERM / SIGHUP too (see crate::scratch).
+        crate::scratch::register_file(tmp.path());
         Ok(AtomicFile {
             dest: dest.to_path_buf(),
             w: Some(BufWriter::with_capacity(1 << 16, tmp)),
@@ -74,8 +76,10 @@ impl AtomicFile {
                 .map_err(|e| io(&self.dest, e))?;
         }
         tmp.as_file().sync_all().map_err(|e| io(&self.dest, e))?;
-        tmp.persist(&self.dest)
-            .map_err(|e| io(&self.dest, e.error))?;
+        let tmp_path = tmp.path().to_path_buf();
+        let persisted = tmp.persist(&self.dest);
+        crate::scratch::unregister_file(&tmp_path);
+        persisted.map_err(|e| io(&self.dest, e.error))?;
         if let Some(dir) = self.dest.parent() {
             let dir = if dir.as_os_str().is_empty() {
                 Path::new(".")
@@ -94,5 +98,14 @@ impl AtomicFile {
         let mut f = AtomicFile::create(dest)?;
         f.writer()?.write_all(bytes).map_err(|e| io(dest, e))?;
         f.commit()
+    }
+}
+
+impl Drop for AtomicFile {
+    /// An uncommitted temporary is removed (by `tempfile`); stop tracking it for signals.
+    fn drop(&mut self) {
+        if let Some(w) = &self.w {
+            crate::scratch::unregister_file(w.get_ref().path());
+        }
     }
 }

@@ -135,6 +135,13 @@ pub trait Slave: Send {
     /// of an instance of the same model.
     fn deserialize_state(&mut self, bytes: &[u8]) -> Result<StateHandle, SlaveError>;
 
+    /// The slave's own idea of the current communication point [s]
+    /// (`fmi2GetRealStatus(fmi2LastSuccessfulTime)`), `None` where it cannot tell. Used to
+    /// check that a restored checkpoint's step count agrees with the restored states.
+    fn time(&mut self) -> Option<f64> {
+        None
+    }
+
     /// `fmi2Terminate`. Called once at the end; errors are reported, not fatal.
     fn terminate(&mut self) -> Result<(), SlaveError>;
 

@@ -29,12 +29,15 @@
 //!   `baseStepSize` \[s\] and `algorithm` are optional; components not listed have decimation 1.
 //!
 //! An `.ssp` is a zip with `SystemStructure.ssd` at its root. With
-//! [`LoadOptions::require_fmus`] it is unpacked to `$TMPDIR/sahc-ssp/<content hash>/` (reused
-//! while the archive's bytes are the same), and each [`Component::fmu`] points there.
+//! [`LoadOptions::require_fmus`] it is unpacked, within [`crate::archive`]'s limits, into the
+//! process's private scratch directory ([`crate::scratch`], mode 0700, removed at exit), once
+//! per archive content (SHA-256) and process, and each [`Component::fmu`] points there. The
+//! FMUs of an archive must be members of it (relative `source`, no `..`) unless
+//! [`crate::archive::Policy::allow_external_fmus`] is set.
 
 use std::collections::BTreeMap;
 use std::fs;
-use std::io::{Cursor, Read, Write};
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 use super::error::SystemError;
@@ -101,7 +104,10 @@ impl Files {
     }
     fn read(&self, src: &str) -> std::io::Result<String> {
         match self {
-            Files::Dir { dir, .. } => fs::read_to_string(resolve_source(dir, src)),
+            Files::Dir { dir, .. } => crate::input::read_text(
+                &resolve_source(dir, src),
+                crate::input::MAX_TEXT_BYTES,
+            ),
             Files::Zip { members, .. } => match members.get(&member_name(src)) {
                 Some(b) => String::from_utf8(b.clone()).map_err(|e| {
                     std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string())
@@ -113,9 +119,40 @@ impl Files {
             },
         }
     }
+    /// An archive's FMU must be one of its members unless the policy allows otherwise.
+    fn confined(&self, src: &str) -> Result<(), String> {
+        let in_archive = matches!(self, Files::Zip { .. } | Files::Dir { archive: Some(_), .. });
+        if !in_archive || crate::archive::policy().allow_external_fmus {
+            return Ok(());
+        }
+        let name = member_name(src);
+        if name.is_empty()
+            || name.starts_with('/')
+            || src.starts_with("file://")
+            || name.split('/').any(|s| s == "..")
+        {
+            return Err(format!(
+                "source=\"{src}\": expected a member of the archive (a relative path without ..); sahc-master --allow-external-fmus accepts FMUs outside it"
+            ));
+        }
+        Ok(())
+    }
+
     /// The FMU's path; `None` if it must exist and does not.
     fn fmu(&self, src: &str, opts: &LoadOptions) -> Option<PathBuf> {
         match self {
+            Files::Dir {
+                dir,
+                archive: Some(_),
+            } if !crate::archive::policy().allow_external_fmus => {
+                // Only the member itself: no search by name in other directories.
+                let p = dir.join(member_name(src));
+                if p.is_file() || !opts.require_fmus {
+                    Some(super::absolute(&p))
+                } else {
+                    None
+                }
+            }
             Files::Dir { dir, .. } => match find_fmu(dir, src, opts) {
                 Some(p) => Some(p),
                 None if !opts.require_fmus => Some(super::absolute(&resolve_source(dir, src))),
@@ -345,7 +382,7 @@ pub fn apply_parameter_set(
     ssv: &Path,
 ) -> Result<Vec<(String, String, Loc)>, SystemError> {
     let file = ssv.display().to_string();
-    let text = fs::read_to_string(ssv).map_err(|e| SystemError::Io {
+    let text = crate::input::read_text(ssv, crate::input::MAX_TEXT_BYTES).map_err(|e| SystemError::Io {
         file: file.clone(),
         source: e,
     })?;
@@ -492,6 +529,9 @@ fn parse_ssd(
                     ));
                 }
             }
+            files
+                .confined(src)
+                .map_err(|m| SystemError::schema(file, el, format!("component {name}: {m}")))?;
             let fmu = files
                 .fmu(src, opts)
                 .ok_or_else(|| SystemError::MissingFmu {
@@ -696,9 +736,11 @@ fn parse_ssd(
 /// Read an `.ssd` (relative references resolve against its directory).
 pub fn read_ssd(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemError> {
     let file = path.display().to_string();
-    let text = fs::read_to_string(path).map_err(|e| SystemError::Io {
-        file: file.clone(),
-        source: e,
+    let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES).map_err(|e| {
+        SystemError::Io {
+            file: file.clone(),
+            source: e,
+        }
     })?;
     let dir = path
         .parent()
@@ -709,13 +751,6 @@ pub fn read_ssd(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemError> 
     Ok(parse_ssd(&file, &text, &files, opts, path.to_path_buf())?.0)
 }
 
-/// 64-bit FNV-1a, to name the unpack directory after the archive's content.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 fn archive_err(file: &str, message: String) -> SystemError {
     SystemError::Archive {
         file: file.to_string(),
@@ -723,86 +758,72 @@ fn archive_err(file: &str, message: String) -> SystemError {
     }
 }
 
-/// Unpack every member into `$TMPDIR/sahc-ssp/<hash>/` (staged, then renamed into place).
-fn unpack(
-    file: &str,
-    bytes: &[u8],
-    zip: &mut zip::ZipArchive<Cursor<&[u8]>>,
-) -> Result<PathBuf, SystemError> {
-    let root = std::env::temp_dir().join("sahc-ssp");
-    let dir = root.join(format!("{:016x}-{}", fnv1a(bytes), bytes.len()));
-    if dir.join(SSD_NAME).is_file() {
-        return Ok(dir);
+/// Open an archive for reading: a regular file only (a FIFO would block the open).
+fn open_archive(file: &str, path: &Path) -> Result<zip::ZipArchive<std::io::BufReader<fs::File>>, SystemError> {
+    let io = |e: std::io::Error| SystemError::Io {
+        file: file.to_string(),
+        source: e,
+    };
+    let meta = fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        )));
     }
-    let io =
-        |e: std::io::Error| archive_err(file, format!("cannot unpack to {}: {e}", root.display()));
-    // Unique per process and per call: threads of one process may unpack the same archive.
-    static SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let serial = SERIAL.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let stage = root.join(format!(".stage-{}-{serial}", std::process::id()));
-    let _ = fs::remove_dir_all(&stage);
-    fs::create_dir_all(&stage).map_err(io)?;
-    if let Err(e) = extract_all(file, zip, &stage) {
-        let _ = fs::remove_dir_all(&stage);
-        return Err(e);
-    }
-    match fs::rename(&stage, &dir) {
-        Ok(()) => Ok(dir),
-        Err(_) if dir.join(SSD_NAME).is_file() => {
-            // Another process or thread unpacked the same archive first.
-            let _ = fs::remove_dir_all(&stage);
-            Ok(dir)
-        }
-        Err(e) => {
-            let _ = fs::remove_dir_all(&stage);
-            Err(io(e))
-        }
-    }
+    let f = fs::File::open(path).map_err(io)?;
+    zip::ZipArchive::new(std::io::BufReader::new(f))
+        .map_err(|e| archive_err(file, format!("not a readable zip file: {e}")))
 }
 
-fn extract_all(
-    file: &str,
-    zip: &mut zip::ZipArchive<Cursor<&[u8]>>,
-    stage: &Path,
-) -> Result<(), SystemError> {
-    let io =
-        |e: std::io::Error| archive_err(file, format!("cannot unpack to {}: {e}", stage.display()));
-    for i in 0..zip.len() {
-        let mut m = zip
-            .by_index(i)
-            .map_err(|e| archive_err(file, format!("member #{i}: {e}")))?;
-        let name = m.name().to_string();
-        let Some(rel) = m.enclosed_name() else {
-            return Err(archive_err(
-                file,
-                format!("member {name}: path leaves the archive"),
-            ));
-        };
-        let out = stage.join(rel);
-        if m.is_dir() {
-            fs::create_dir_all(&out).map_err(io)?;
-            continue;
+/// SHA-256 of a file, read in blocks.
+fn sha256_file(path: &Path) -> std::io::Result<[u8; 32]> {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    let mut f = fs::File::open(path)?;
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let n = f.read(&mut buf)?;
+        if n == 0 {
+            break;
         }
-        if let Some(p) = out.parent() {
-            fs::create_dir_all(p).map_err(io)?;
-        }
-        let mut data = Vec::new();
-        m.read_to_end(&mut data)
-            .map_err(|e| archive_err(file, format!("member {name}: {e}")))?;
-        fs::write(&out, data).map_err(io)?;
+        h.update(&buf[..n]);
     }
-    Ok(())
+    Ok(h.finalize().into())
+}
+
+/// Archives this process has unpacked, by the SHA-256 of their bytes (a sweep loading one
+/// `.ssp` per case unpacks it once). The directories are private to the process.
+static UNPACKED: std::sync::Mutex<BTreeMap<[u8; 32], PathBuf>> =
+    std::sync::Mutex::new(BTreeMap::new());
+
+/// Unpack the archive at `path` into a private directory of this process (or return the one
+/// it was unpacked to before, if its content is the same).
+fn unpack(file: &str, path: &Path) -> Result<PathBuf, SystemError> {
+    let digest = sha256_file(path).map_err(|e| SystemError::Io {
+        file: file.to_string(),
+        source: e,
+    })?;
+    // Held while unpacking: threads of a sweep wait for the first one instead of unpacking twice.
+    let mut cache = UNPACKED.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(d) = cache.get(&digest) {
+        if d.join(SSD_NAME).is_file() {
+            return Ok(d.clone());
+        }
+    }
+    let mut zip = open_archive(file, path)?;
+    let limits = crate::archive::policy().limits;
+    let dir = crate::archive::extract(&mut zip, "ssp-", &limits)
+        .map_err(|m| archive_err(file, m))?
+        .keep();
+    cache.insert(digest, dir.clone());
+    Ok(dir)
 }
 
 /// Read an `.ssp` archive.
 pub fn read_archive(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemError> {
     let file = path.display().to_string();
-    let bytes = fs::read(path).map_err(|e| SystemError::Io {
-        file: file.clone(),
-        source: e,
-    })?;
-    let mut zip = zip::ZipArchive::new(Cursor::new(bytes.as_slice()))
-        .map_err(|e| archive_err(&file, format!("not a readable zip file: {e}")))?;
+    let mut zip = open_archive(&file, path)?;
     if zip.by_name(SSD_NAME).is_err() {
         let names: Vec<&str> = zip.file_names().take(8).collect();
         return Err(archive_err(
@@ -815,8 +836,8 @@ pub fn read_archive(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemErr
     }
     let ssd_label = format!("{file}!{SSD_NAME}");
     let (files, text) = if opts.require_fmus {
-        let dir = unpack(&file, &bytes, &mut zip)?;
-        let text = fs::read_to_string(dir.join(SSD_NAME))
+        let dir = unpack(&file, path)?;
+        let text = crate::input::read_text(&dir.join(SSD_NAME), crate::input::MAX_TEXT_BYTES)
             .map_err(|e| archive_err(&file, format!("{SSD_NAME}: {e}")))?;
         (
             Files::Dir {
@@ -826,16 +847,43 @@ pub fn read_archive(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemErr
             text,
         )
     } else {
+        let limits = crate::archive::policy().limits;
+        if zip.len() > limits.max_entries {
+            return Err(archive_err(
+                &file,
+                format!(
+                    "{} members, at most {} accepted (sahc-master --archive-limits entries=N raises the limit)",
+                    zip.len(),
+                    limits.max_entries
+                ),
+            ));
+        }
         let mut members = BTreeMap::new();
+        let mut total = 0u64;
         for i in 0..zip.len() {
-            let mut m = zip
+            let m = zip
                 .by_index(i)
                 .map_err(|e| archive_err(&file, format!("member #{i}: {e}")))?;
             let name = m.name().to_string();
             if name.ends_with(".ssd") || name.ends_with(".ssv") {
+                let max = crate::input::MAX_TEXT_BYTES;
                 let mut data = Vec::new();
-                m.read_to_end(&mut data)
+                m.take(max + 1)
+                    .read_to_end(&mut data)
                     .map_err(|e| archive_err(&file, format!("member {name}: {e}")))?;
+                if data.len() as u64 > max {
+                    return Err(archive_err(
+                        &file,
+                        format!("member {name}: larger than {max} bytes, the most accepted"),
+                    ));
+                }
+                total += data.len() as u64;
+                if total > limits.max_bytes {
+                    return Err(archive_err(
+                        &file,
+                        format!("the system files unpack to more than {} bytes (--archive-limits bytes=N raises the limit)", limits.max_bytes),
+                    ));
+                }
                 members.insert(member_name(&name), data);
             }
         }
@@ -904,8 +952,20 @@ pub fn pack(
         file: out_s.clone(),
         source: std::io::Error::other(e),
     };
-    let tmp = out.with_extension(format!("ssp.tmp-{}", std::process::id()));
-    let mut zw = zip::ZipWriter::new(fs::File::create(&tmp).map_err(wio)?);
+    // An exclusive temporary file (O_EXCL, random name, never a symlink followed) in the
+    // destination's directory, renamed over `out` at the end.
+    let out_dir = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = tempfile::Builder::new()
+        .prefix(".sahc-pack-")
+        .suffix(".tmp")
+        .tempfile_in(&out_dir)
+        .map_err(wio)?;
+    let tmp_path = tmp.path().to_path_buf();
+    crate::scratch::register_file(&tmp_path);
+    let mut zw = zip::ZipWriter::new(tmp);
     let deflate = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     let stored =
@@ -963,19 +1023,12 @@ pub fn pack(
             zw.start_file(name.as_str(), stored).map_err(wzip)?;
             zw.write_all(&data).map_err(wio)?;
         }
-        zw.finish().map_err(wzip)?;
+        let tmp = zw.finish().map_err(wzip)?;
+        tmp.persist(out).map_err(|e| wio(e.error))?;
         Ok(())
     })();
-    match result {
-        Ok(()) => {
-            fs::rename(&tmp, out).map_err(wio)?;
-            Ok(out.to_path_buf())
-        }
-        Err(e) => {
-            let _ = fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    crate::scratch::unregister_file(&tmp_path);
+    result.map(|()| out.to_path_buf())
 }
 
 /// The [`Detail`] of the file `source` names, read again without touching FMUs (used by

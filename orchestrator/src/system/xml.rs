@@ -1,12 +1,19 @@
 //! A small namespace-resolved element tree over `quick-xml`'s [`NsReader`], with the 1-based
 //! source line of every element, so the SSP and OSP readers can name `file:line` in every
 //! message. Only what system files need: elements, attributes (unprefixed or resolved), text.
+//!
+//! Bounded for untrusted files: elements nest at most [`MAX_DEPTH`] deep (a deeper document is
+//! refused with its line), the tree is dropped without recursion, and line numbers are counted
+//! incrementally, so parsing is linear in the file's length.
 
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::name::ResolveResult;
 use quick_xml::reader::NsReader;
 
 use super::error::SystemError;
+
+/// Deepest element nesting accepted (the root is depth 1). System files nest about 8 deep.
+pub const MAX_DEPTH: usize = 256;
 
 /// One element: namespace URI (empty when unbound), local name, attributes, children, text.
 #[derive(Debug, Clone)]
@@ -24,6 +31,16 @@ pub struct Element {
     pub text: String,
     /// 1-based line of the start tag.
     pub line: usize,
+}
+
+impl Drop for Element {
+    /// Without recursion: a deep tree must not exhaust the stack while it is freed.
+    fn drop(&mut self) {
+        let mut pending = std::mem::take(&mut self.children);
+        while let Some(mut e) = pending.pop() {
+            pending.append(&mut e.children);
+        }
+    }
 }
 
 impl Element {
@@ -66,6 +83,27 @@ pub fn line_of(text: &str, offset: usize) -> usize {
         .count()
 }
 
+/// Line numbers of increasing offsets, counted once: `at(offset)` scans only the bytes since
+/// the previous call.
+struct Lines<'a> {
+    text: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl Lines<'_> {
+    fn at(&mut self, offset: usize) -> usize {
+        let end = offset.min(self.text.len());
+        if end < self.pos {
+            self.pos = 0;
+            self.line = 1;
+        }
+        self.line += self.text[self.pos..end].iter().filter(|&&b| b == b'\n').count();
+        self.pos = end;
+        self.line
+    }
+}
+
 fn xml_err(file: &str, text: &str, offset: u64, message: String) -> SystemError {
     SystemError::Xml {
         file: file.to_string(),
@@ -80,6 +118,7 @@ fn open(
     file: &str,
     text: &str,
     offset: u64,
+    line: usize,
 ) -> Result<Element, SystemError> {
     let qname = String::from_utf8_lossy(e.name().as_ref()).into_owned();
     let ns = match reader.resolve_element(e.name()).0 {
@@ -134,7 +173,7 @@ fn open(
         attrs,
         children: Vec::new(),
         text: String::new(),
-        line: line_of(text, offset as usize),
+        line,
     })
 }
 
@@ -144,6 +183,19 @@ pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
     reader.config_mut().trim_text(true);
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
+    let mut lines = Lines {
+        text: text.as_bytes(),
+        pos: 0,
+        line: 1,
+    };
+    let too_deep = |offset: u64| {
+        xml_err(
+            file,
+            text,
+            offset,
+            format!("elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"),
+        )
+    };
     loop {
         // Skip the whitespace the reader trims, so the offset is that of the next tag.
         let offset = {
@@ -165,11 +217,17 @@ pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
         };
         match ev {
             Event::Start(e) => {
-                let el = open(&reader, &e, file, text, offset)?;
+                if stack.len() >= MAX_DEPTH {
+                    return Err(too_deep(offset));
+                }
+                let el = open(&reader, &e, file, text, offset, lines.at(offset as usize))?;
                 stack.push(el);
             }
             Event::Empty(e) => {
-                let el = open(&reader, &e, file, text, offset)?;
+                if stack.len() >= MAX_DEPTH {
+                    return Err(too_deep(offset));
+                }
+                let el = open(&reader, &e, file, text, offset, lines.at(offset as usize))?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
