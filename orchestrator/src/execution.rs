@@ -3,7 +3,8 @@
 //! restores checkpoints.
 //!
 //! # Checkpoints
-//! One postcard file holding: a format tag, `n`, `t0`, `h` (bit patterns), per instance its
+//! One file: the envelope of [`crate::checkpoint`] (magic, format, length, SHA-256) around a
+//! postcard body holding: a format tag, `n`, `t0`, `h` (bit patterns), per instance its
 //! name, GUID and `fmi2SerializeFMUstate` bytes, and the algorithm's exchange buffers (the
 //! outputs the next step's inputs are taken from). A run restarted from it continues
 //! bit-identically: the FMU states hold their inputs and internal time, the buffers hold the
@@ -72,7 +73,7 @@ struct CheckpointFile {
     exchange: Exchange,
 }
 
-const CHECKPOINT_FORMAT: &str = "sahc-master-checkpoint/1";
+const CHECKPOINT_FORMAT: &str = "sahc-master-checkpoint/2";
 
 /// Convert a value to the variable's type (an Integer literal is accepted for a Real, a
 /// Real with an integral value for an Integer, "true"/"false"/0/1 for a Boolean, and a
@@ -89,11 +90,21 @@ pub fn coerce(instance: &str, var: &modeldesc::ScalarVariable, v: &Value) -> Res
     Ok(match (ty, v) {
         (VarType::Real, Value::Real(x)) => Value::Real(*x),
         (VarType::Real, Value::Integer(i)) => Value::Real(*i as f64),
-        (VarType::Real, Value::String(s)) => Value::Real(
-            s.trim()
+        (VarType::Real, Value::String(s)) => {
+            let x = s
+                .trim()
                 .parse::<f64>()
-                .map_err(|_| bad(&format!("{s:?}")))?,
-        ),
+                .map_err(|_| bad(&format!("{s:?}")))?;
+            // "1e400" parses as inf: out of range, not a request for infinity.
+            let literal = s.trim().trim_start_matches(['+', '-']).to_ascii_lowercase();
+            if x.is_infinite() && !matches!(literal.as_str(), "inf" | "infinity") {
+                return Err(format!(
+                    "{instance}.{}: Real value expected, found {s:?}, beyond the range of a double (±1.8e308)",
+                    var.name
+                ));
+            }
+            Value::Real(x)
+        }
         (VarType::Integer, Value::Integer(i)) => Value::Integer(*i),
         (VarType::Integer, Value::Real(x)) if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => {
             Value::Integer(*x as i32)
@@ -495,8 +506,9 @@ impl Execution {
             instances,
             exchange: self.algorithm.exchange().clone(),
         };
-        let bytes = postcard::to_allocvec(&ck).map_err(|e| ck_err(e.to_string()))?;
-        AtomicFile::write_all(file, &bytes).map_err(|e| ck_err(e.to_string()))
+        let body = postcard::to_allocvec(&ck).map_err(|e| ck_err(e.to_string()))?;
+        AtomicFile::write_all(file, &crate::checkpoint::seal(&body))
+            .map_err(|e| ck_err(e.to_string()))
     }
 
     /// Restore a checkpoint written by the same system (after [`initialize`](Self::initialize)).
@@ -505,8 +517,10 @@ impl Execution {
             file: file.display().to_string(),
             message: m,
         };
-        let bytes = std::fs::read(file).map_err(|e| ck_err(e.to_string()))?;
-        let ck: CheckpointFile = postcard::from_bytes(&bytes)
+        let bytes = crate::input::read_bytes(file, crate::input::MAX_CHECKPOINT_BYTES)
+            .map_err(|e| ck_err(format!("cannot read: {e}")))?;
+        let body = crate::checkpoint::open(&bytes).map_err(ck_err)?;
+        let ck: CheckpointFile = postcard::from_bytes(body)
             .map_err(|e| ck_err(format!("not a checkpoint file: {e}")))?;
         if ck.format != CHECKPOINT_FORMAT {
             return Err(ck_err(format!(
@@ -539,13 +553,33 @@ impl Execution {
                 )));
             }
         }
-        for ((_, _, state), s) in ck.instances.iter().zip(&mut self.slaves) {
+        let t = self.t0 + ck.n as f64 * self.h;
+        if !t.is_finite() || ck.n > (1u64 << 53) {
+            return Err(ck_err(format!(
+                "step count {} (t = {t} s) is not a reachable communication point",
+                ck.n
+            )));
+        }
+        let t_ahead = self.t0 + (ck.n + self.algorithm.max_decimation()) as f64 * self.h;
+        for ((name, _, state), s) in ck.instances.iter().zip(&mut self.slaves) {
             let h = s
                 .deserialize_state(state)
-                .map_err(|e| ck_err(e.to_string()))?;
+                .map_err(|e| ck_err(format!("instance {name}: {e}")))?;
             let r = s.restore_state(h);
             let _ = s.release_state(h);
-            r.map_err(|e| ck_err(e.to_string()))?;
+            r.map_err(|e| ck_err(format!("instance {name}: {e}")))?;
+            // The restored state's own time must be the checkpoint's communication point (a
+            // decimated instance may be up to its decimation ahead: it stepped to the end of
+            // its macro step).
+            if let Some(ts) = s.time() {
+                let tol = 1e-9 * t_ahead.abs().max(1.0);
+                if !(ts >= t - tol && ts <= t_ahead + tol) {
+                    return Err(ck_err(format!(
+                        "instance {name}: its restored state is at t = {ts} s, the checkpoint says step {} (t = {t} s)",
+                        ck.n
+                    )));
+                }
+            }
         }
         self.algorithm
             .set_exchange(ck.exchange)

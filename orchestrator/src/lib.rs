@@ -10,11 +10,13 @@
 
 pub mod algorithm;
 pub mod archive;
+pub mod checkpoint;
 pub mod execution;
 pub mod fmu;
 pub mod input;
 pub mod monolithic;
 pub mod observer;
+pub mod outputs;
 pub mod run;
 pub mod scratch;
 pub mod slave;

@@ -196,13 +196,33 @@ pub fn run_system(
     opts: &RunOptions,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<RunStats, ExecError> {
+    crate::outputs::check_run(opts).map_err(ExecError::Input)?;
     let (mut exe, stop) = build(sys, slaves, opts)?;
+    let n_end = exe.steps_for(stop)?;
     if let Some(r) = &opts.restart {
         exe.restore_checkpoint(r)?;
+        if exe.step_count() > n_end {
+            return Err(ExecError::Checkpoint {
+                file: r.display().to_string(),
+                message: format!(
+                    "written at step {} (t = {} s), beyond the stop time {stop} s (step {n_end})",
+                    exe.step_count(),
+                    exe.time()
+                ),
+            });
+        }
     }
-    let n_end = exe.steps_for(stop)?;
     let ck = match (opts.checkpoint_at, &opts.checkpoint_file) {
-        (Some(t), Some(f)) => Some((exe.steps_for(t)?, f.as_path())),
+        (Some(t), Some(f)) => {
+            let nc = exe.steps_for(t)?;
+            if nc > n_end || nc < exe.step_count() {
+                return Err(ExecError::Input(format!(
+                    "--checkpoint-at {t} s: expected a time between {} s and the stop time {stop} s",
+                    exe.time()
+                )));
+            }
+            Some((nc, f.as_path()))
+        }
         (Some(_), None) => {
             return Err(ExecError::Input(
                 "--checkpoint-at needs --checkpoint-file".into(),

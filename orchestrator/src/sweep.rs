@@ -103,7 +103,8 @@ pub fn read(path: &Path) -> Result<SweepFile, SweepError> {
         file: path.display().to_string(),
         message: m,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES)
+        .map_err(|e| err(e.to_string()))?;
     let sweep: SweepFile = if path
         .extension()
         .and_then(|e| e.to_str())
@@ -148,6 +149,14 @@ pub fn expand(path: &Path, sweep: &SweepFile) -> Result<Vec<(String, RunOptions)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "sweep".into());
+    if let Some(d) = &sweep.output_dir {
+        if d.components().any(|c| c == std::path::Component::ParentDir) {
+            return Err(err(format!(
+                "output_dir {}: a path without .. expected",
+                d.display()
+            )));
+        }
+    }
     let out_dir = sweep
         .output_dir
         .as_deref()
@@ -169,10 +178,20 @@ pub fn expand(path: &Path, sweep: &SweepFile) -> Result<Vec<(String, RunOptions)
             .as_deref()
             .or(sweep.system.as_deref())
             .ok_or_else(|| err(format!("case {}: no system", c.name)))?;
+        // A case's own `output` is relative to the output directory and stays inside it.
+        if let Some(p) = &c.output {
+            if !crate::outputs::stays_inside(p) {
+                return Err(err(format!(
+                    "case {}: output {}: a relative path without .. expected (inside output_dir)",
+                    c.name,
+                    p.display()
+                )));
+            }
+        }
         let output = c
             .output
             .as_deref()
-            .map(rel)
+            .map(|p| out_dir.join(p))
             .unwrap_or_else(|| out_dir.join(format!("{}.csv", c.name)));
         let mut o = RunOptions::new(rel(system), output);
         o.stop = c.stop.or(sweep.stop);
@@ -210,6 +229,7 @@ pub fn expand(path: &Path, sweep: &SweepFile) -> Result<Vec<(String, RunOptions)
         }
         out.push((c.name.clone(), o));
     }
+    crate::outputs::check_sweep(path, &out_dir, &out).map_err(err)?;
     Ok(out)
 }
 
