@@ -1819,6 +1819,99 @@ pub fn fmu_state_misuse<M: Model>(ctx: &Ctx) {
     h.free_fixture(fx);
 }
 
+/// A serialised state with one byte changed (every header byte, and bytes spread over the
+/// body) is refused with fmi2Error, and no state is returned.
+pub fn fmu_state_flipped_bytes<M: Model>(ctx: &Ctx) {
+    let h = Harness::<M>::new(ctx);
+    let fx = h.fixture();
+    let good = fx.2.clone();
+    let n = good.len();
+    let mut at: Vec<usize> = (0..n.min(128)).collect();
+    at.extend((0..64).map(|k| k * n / 64));
+    at.push(n - 1);
+    at.sort_unstable();
+    at.dedup();
+    let c = h.in_state(State::StepComplete);
+    for i in at {
+        let mut b = good.clone();
+        b[i] ^= 0x41;
+        let mut s: fmi2FMUstate = null_mut();
+        let r = unsafe {
+            abi::de_serialize_fmu_state::<M>(c, b.as_ptr() as *const fmi2Byte, n, &mut s)
+        };
+        count();
+        assert_eq!(
+            r,
+            fmi2Error,
+            "byte {i} of {n} flipped: DeSerialize returned {}",
+            r.name()
+        );
+        assert!(s.is_null(), "byte {i} flipped: a state was returned");
+        h.take();
+        // The refusal moves the instance to Error; use a fresh one for the next byte.
+        let _ = unsafe { abi::reset::<M>(c) };
+        h.take();
+    }
+    h.free(c);
+    h.free_fixture(fx);
+}
+
+/// Serialise the state of an instance in StepComplete, let `alter` change the decoded
+/// snapshot, serialise it again (a well-formed file with a valid checksum, as someone who
+/// edits states would write) and deserialise it. Returns the status and the messages logged
+/// (the restore checks of a model are tested with this).
+pub fn deserialize_altered<M: Model>(
+    ctx: &Ctx,
+    alter: impl FnOnce(&mut crate::instance::Snapshot<M>),
+) -> (fmi2Status, String) {
+    let h = Harness::<M>::new(ctx);
+    let fx = h.fixture();
+    let mut snap: crate::instance::Snapshot<M> =
+        crate::instance::deserialize_snapshot(&fx.2, &h.desc.guid)
+            .unwrap_or_else(|e| panic!("the fixture state does not decode: {e}"));
+    alter(&mut snap);
+    let bytes = crate::instance::serialize_snapshot(&snap, &h.desc.guid)
+        .unwrap_or_else(|e| panic!("cannot serialise the altered state: {e}"));
+    let c = h.in_state(State::StepComplete);
+    h.take();
+    let mut s: fmi2FMUstate = null_mut();
+    let r = unsafe {
+        abi::de_serialize_fmu_state::<M>(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s)
+    };
+    let log = Harness::<M>::dump(&h.take());
+    if !s.is_null() {
+        unsafe {
+            abi::free_fmu_state::<M>(c, &mut s);
+        }
+    }
+    h.free(c);
+    h.free_fixture(fx);
+    (r, log)
+}
+
+/// `fmi2DeSerializeFMUstate` allocates a new state whatever `*FMUstate` holds on entry (a
+/// stale pointer is never written through).
+pub fn deserialize_ignores_stale_pointer<M: Model>(ctx: &Ctx) {
+    let h = Harness::<M>::new(ctx);
+    let fx = h.fixture();
+    let good = fx.2.clone();
+    let c = h.in_state(State::StepComplete);
+    // A pointer that must never be dereferenced (not null, not a state).
+    let stale = 0x10 as fmi2FMUstate;
+    let mut s: fmi2FMUstate = stale;
+    let r = unsafe {
+        abi::de_serialize_fmu_state::<M>(c, good.as_ptr() as *const fmi2Byte, good.len(), &mut s)
+    };
+    h.check_ok("fmi2DeSerializeFMUstate over a stale pointer", r, false);
+    count();
+    assert!(!s.is_null() && s != stale, "a new state must be returned");
+    unsafe {
+        h.check_ok("free", abi::free_fmu_state::<M>(c, &mut s), false);
+    }
+    h.free(c);
+    h.free_fixture(fx);
+}
+
 /// After instantiation, every variable with a declared start value (and `initial` not
 /// `calculated`) reads back exactly that value in InitializationMode.
 pub fn start_values<M: Model>(ctx: &Ctx) {
@@ -1999,6 +2092,8 @@ pub fn run_all<M: Model>(ctx: &Ctx) -> usize {
     debug_logging::<M>(ctx);
     fmu_state_round_trip::<M>(ctx);
     fmu_state_misuse::<M>(ctx);
+    fmu_state_flipped_bytes::<M>(ctx);
+    deserialize_ignores_stale_pointer::<M>(ctx);
     start_values::<M>(ctx);
     value_references_unique::<M>(ctx);
     outputs_depend_on_inputs_only::<M>(ctx);

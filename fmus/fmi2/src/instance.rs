@@ -149,20 +149,26 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
     let body_len = u64::from_le_bytes(lb);
     let sum = head(gend + 8..gend + 40)?;
     let body = &bytes[(gend + 40).min(bytes.len())..];
-    if body.len() as u64 != body_len {
-        return Err(format!(
-            "serialized state: body of {} bytes, the header says {body_len}",
-            body.len()
-        ));
-    }
-    if sha256(&[&bytes[..gend + 8], body]) != sum {
-        return Err("serialized state is damaged: checksum (SHA-256) mismatch".into());
-    }
     if g != guid.as_bytes() {
         return Err(format!(
             "serialized state belongs to FMU GUID {}, this FMU is {guid}",
             String::from_utf8_lossy(g)
         ));
+    }
+    if (body.len() as u64) < body_len {
+        return Err(format!(
+            "serialized state truncated: body of {} bytes, the header says {body_len}",
+            body.len()
+        ));
+    }
+    if body.len() as u64 > body_len {
+        return Err(format!(
+            "serialized state has {} trailing bytes",
+            body.len() as u64 - body_len
+        ));
+    }
+    if sha256(&[&bytes[..gend + 8], body]) != sum {
+        return Err("serialized state is damaged: checksum (SHA-256) mismatch".into());
     }
     let (s, rest): (Snapshot<M>, &[u8]) =
         postcard::take_from_bytes(body).map_err(|e| format!("serialized state is corrupt: {e}"))?;

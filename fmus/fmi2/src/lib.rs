@@ -418,6 +418,8 @@ macro_rules! conformance_tests {
                 debug_logging,
                 fmu_state_round_trip,
                 fmu_state_misuse,
+                fmu_state_flipped_bytes,
+                deserialize_ignores_stale_pointer,
                 start_values,
                 value_references_unique,
                 outputs_depend_on_inputs_only,
