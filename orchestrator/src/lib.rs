@@ -10,12 +10,17 @@
 //! gathers a sweep run case by case, [`slurm`] submits one as a Slurm job array.
 
 pub mod algorithm;
+pub mod archive;
+pub mod checkpoint;
 pub mod execution;
 pub mod fmu;
 pub mod gather;
+pub mod input;
 pub mod monolithic;
 pub mod observer;
+pub mod outputs;
 pub mod run;
+pub mod scratch;
 pub mod slave;
 pub mod slurm;
 pub mod sweep;
