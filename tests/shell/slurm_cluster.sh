@@ -139,7 +139,7 @@ write_sweep() { # write_sweep <file> <output folder>
         printf 'seed_variables = ["barge.seed"]\n'
         for i in 1 2 3 4 5 6; do
             printf '\n[[case]]\nname = "seed%s"\nseed = %s\n' "$i" "$i"
-            [ "$i" = 6 ] && printf 'stop = 400.0\n'
+            [ "$i" = 6 ] && printf 'stop = 200.0\n'
         done
     } > "$1"
 }
@@ -165,7 +165,7 @@ echo "cancelled ${job}_5 while it ran"
 "$MASTER" slurm status "$job" || fail "slurm status $job"
 "$MASTER" slurm wait "$job" --poll 0.5 --timeout 300 > "$T/wait1.out" 2> "$T/wait1.err"
 rc=$?
-cat "$T/wait1.out" "$T/wait1.err"
+cat "$T/wait1.err" "$T/wait1.out"
 [ $rc = 3 ] || fail "slurm wait after the cancel: exit $rc, expected 3 (a task did not complete)"
 grep -q "${job}_5 CANCELLED" "$T/wait1.err" || fail "slurm wait does not name ${job}_5 CANCELLED"
 "$MASTER" sweep gather cluster-out 2> "$T/gather1.err"
