@@ -84,8 +84,10 @@ fn gather_of_single_case_runs_is_the_local_summary_byte_for_byte() {
             std::fs::read(d.join(format!("local-out/s{i}.csv"))).unwrap()
         );
     }
-    // gathering the local run's own folder gives its summary too
-    std::fs::remove_file(d.join("local-out/sweep-summary.json")).unwrap();
+    // re-running one case takes the summary away until the folder is gathered again
+    let o = sweep_args(&mut master(), &local, &["--case-index", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(!d.join("local-out/sweep-summary.json").exists());
     let o = master()
         .args(["sweep", "gather"])
         .arg(d.join("local-out"))
@@ -250,6 +252,18 @@ fn submit_writes_the_array_script_and_prints_the_job_id() {
         "{script}"
     );
     assert!(d.join("out/sweep-manifest.json").is_file());
+    // --dry-run prints the script and does not call sbatch
+    std::fs::remove_file(&log).unwrap();
+    let o = master()
+        .args(["slurm", "submit"])
+        .arg(&sw)
+        .arg("--dry-run")
+        .env("PATH", &bin)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("#SBATCH --array=0-5\n"));
+    assert!(!log.exists(), "sbatch was called by --dry-run");
     // a resubmission of two cases is an array over just them
     let o = master()
         .args(["slurm", "submit"])
