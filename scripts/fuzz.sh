@@ -26,7 +26,7 @@ TD="${FUZZ_TARGET_DIR:-$HOME/.cache/sahc-fuzz-target}"
 SAN="${FUZZ_SANITIZER:-address}"
 TRIPLE="$(rustc -vV | sed -n 's/^host: //p')"
 BIN="$TD/$TRIPLE/release"
-ALL_TARGETS="fmi_abi model_description system_structure resource_readers"
+ALL_TARGETS="fmi_abi model_description system_structure resource_readers restored_state"
 TARGETS="${FUZZ_TARGETS:-$ALL_TARGETS}"
 export RUSTC_BOOTSTRAP=1
 unset CARGO_TARGET_DIR
@@ -60,12 +60,17 @@ build() {
 # Seed corpora from committed files and generated model descriptions, into $1/<target>.
 seeds() {
     local out="$1"
-    mkdir -p "$out"/{fmi_abi,model_description,system_structure,resource_readers,generated}
+    mkdir -p "$out"/{fmi_abi,model_description,system_structure,resource_readers,restored_state,generated}
     # Generated modelDescription.xml of every FMU (and the fuzz LSTM weights): written by the
     # fmi_abi binary itself when SAHC_FUZZ_SEEDS is set.
     : >"$out/generated/empty"
     SAHC_FUZZ_SEEDS="$out/generated" "$BIN/fmi_abi" -runs=1 "$out/generated/empty" >/dev/null 2>&1 || true
     rm -f "$out/generated/empty"
+    # Real serialised FMU states and a real checkpoint (raw and sealed): written by the
+    # restored_state binary itself.
+    : >"$out/restored_state/empty"
+    SAHC_FUZZ_SEEDS="$out/restored_state" "$BIN/restored_state" -runs=1 "$out/restored_state/empty" >/dev/null 2>&1 || true
+    rm -f "$out/restored_state/empty"
     python3 - "$ROOT" "$out" <<'PY'
 import glob, io, os, random, re, sys, zipfile
 root, out = sys.argv[1], sys.argv[2]
@@ -140,7 +145,7 @@ for p in glob.glob(os.path.join(root, "fmus/predictor_lstm/resources/*.safetenso
 PY
     # Inputs that once crashed (fuzz/regressions/<target>/, committed): replayed by every run.
     local t
-    for t in fmi_abi model_description system_structure resource_readers; do
+    for t in $ALL_TARGETS; do
         if [ -d "$FUZZ/regressions/$t" ]; then
             cp "$FUZZ/regressions/$t"/* "$out/$t/" 2>/dev/null || true
         fi
@@ -155,6 +160,7 @@ run_target() {
     case "$t" in
         model_description | system_structure) dict="-dict=$FUZZ/dicts/xml.dict"; maxlen=32768 ;;
         resource_readers) dict="-dict=$FUZZ/dicts/readers.dict"; maxlen=16384 ;;
+        restored_state) maxlen=65536 ;;
     esac
     mkdir -p "$corpus" "$FUZZ/artifacts/$t"
     local logf

@@ -5,8 +5,8 @@
 //! (`sweep::read`, TOML and JSON).
 //!
 //! The first byte picks the reader. FMUs are not required (`require_fmus = false`) except in
-//! the unpacking archive case, whose `$TMPDIR` is redirected to a private directory that is
-//! emptied after every input. Checked: no panic.
+//! the unpacking archive case, whose `$TMPDIR` is redirected to a private directory, and whose
+//! scratch directory (`orchestrator::scratch`) is removed after every input. Checked: no panic.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -19,7 +19,7 @@ fn dir() -> &'static PathBuf {
     D.get_or_init(|| {
         let d = std::env::temp_dir().join(format!("sahc-fuzz-system-{}", std::process::id()));
         let _ = std::fs::create_dir_all(d.join("tmp"));
-        // Archive unpacking goes to $TMPDIR/sahc-ssp: keep it inside this private directory.
+        // Archive unpacking goes to the scratch directory in $TMPDIR: keep it in here.
         std::env::set_var("TMPDIR", d.join("tmp"));
         d
     })
@@ -59,7 +59,9 @@ fuzz_target!(|data: &[u8]| {
             if std::fs::write(&p, rest).is_ok() {
                 let _ = ssp::read_archive(&p, &opts(sel % 6 == 4));
             }
-            let _ = std::fs::remove_dir_all(d.join("tmp").join("sahc-ssp"));
+            // Unpacked into the process's scratch directory (below $TMPDIR): remove it.
+            orchestrator::scratch::remove_all();
+            orchestrator::scratch::reopen();
         }
         _ => {
             let json = rest.first().is_some_and(|b| b % 2 == 0);
