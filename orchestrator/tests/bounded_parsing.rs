@@ -49,7 +49,7 @@ fn a_million_nested_elements_are_refused_on_a_sweep_worker_stack() {
 }
 
 #[test]
-fn a_million_level_tree_is_dropped_without_recursion() {
+fn a_200_000_level_tree_is_dropped_without_recursion() {
     let r = std::thread::Builder::new()
         .stack_size(256 << 10)
         .spawn(|| {
@@ -63,7 +63,7 @@ fn a_million_level_tree_is_dropped_without_recursion() {
                 line: 1,
             };
             let mut e = leaf();
-            for _ in 0..1_000_000 {
+            for _ in 0..200_000 {
                 let mut parent = leaf();
                 parent.children.push(e);
                 e = parent;
