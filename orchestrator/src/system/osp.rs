@@ -16,7 +16,6 @@
 //! decimation is 1. `Functions`, signal and group connections and `EccoConfiguration` are
 //! refused with a message naming them.
 
-use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::error::SystemError;
@@ -122,9 +121,11 @@ fn decimation(
 /// Read an `OspSystemStructure.xml` (FMU sources resolve against its directory).
 pub fn read(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemError> {
     let file = path.display().to_string();
-    let text = fs::read_to_string(path).map_err(|e| SystemError::Io {
-        file: file.clone(),
-        source: e,
+    let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES).map_err(|e| {
+        SystemError::Io {
+            file: file.clone(),
+            source: e,
+        }
     })?;
     let dir = path
         .parent()
