@@ -57,6 +57,9 @@ struct Cli {
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
+    // The master's unpack directory and temporary outputs go away at exit and on signals.
+    let _cleanup = orchestrator::scratch::CleanupGuard;
+    orchestrator::scratch::install_signal_cleanup()?;
     let t0 = Instant::now();
     let fmu_dir = match &cli.fmu_dir {
         Some(d) => d.clone(),
