@@ -32,15 +32,20 @@ pub struct ArchiveLimits {
 pub const RATIO_MIN_BYTES: u64 = 1 << 20;
 
 impl Default for ArchiveLimits {
+    /// 64 MiB per archive, 4096 members, 200:1, 160 MiB at one time: the project's largest
+    /// FMU unpacks to about 3 MB; an interrupted or hostile run stays below 200 MB of
+    /// temporary disk.
     fn default() -> Self {
-        ArchiveLimits {
-            max_bytes: 64 << 20,
-            max_entries: 4096,
-            max_ratio: 200,
-            max_live_bytes: 192 << 20,
-        }
+        DEFAULT_LIMITS
     }
 }
+
+const DEFAULT_LIMITS: ArchiveLimits = ArchiveLimits {
+    max_bytes: 64 << 20,
+    max_entries: 4096,
+    max_ratio: 200,
+    max_live_bytes: 160 << 20,
+};
 
 /// What the master accepts from archives and system files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,12 +57,7 @@ pub struct Policy {
 }
 
 static POLICY: RwLock<Policy> = RwLock::new(Policy {
-    limits: ArchiveLimits {
-        max_bytes: 64 << 20,
-        max_entries: 4096,
-        max_ratio: 200,
-        max_live_bytes: 192 << 20,
-    },
+    limits: DEFAULT_LIMITS,
     allow_external_fmus: false,
 });
 
