@@ -283,7 +283,7 @@ mod tests {
     }
 
     #[test]
-    fn brief_units_present() {
+    fn every_unit_the_fmus_use_is_defined_with_its_si_dimension() {
         for n in [
             "m", "rad", "s", "kg", "N", "Pa", "m/s", "rad/s", "m/s2", "rad/s2", "N.m", "kg.m2",
             "m2", "m3", "m3/s", "W", "N/m", "N.s/m", "N.s2/m2", "N.m.s2", "rad/m", "1/s", "Hz",
