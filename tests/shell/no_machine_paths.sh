@@ -26,8 +26,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
 # Test data: inputs kept byte for byte (fuzz regressions and dictionaries, parser fixtures).
 EXCLUDE='^(fuzz/regressions/|fuzz/dicts/|orchestrator/tests/fixtures/|tests/shell/no_machine_paths\.sh$)'
-# file<TAB>regex: example paths that are test vectors, never touched on disk.
-ALLOW=$'fmus/fmi2/src/uri.rs\t/tmp/(a%20b|a b|dir with %)/'
+# file<TAB>regex: example paths that are test vectors, never touched on disk: file-URI parsing,
+# and an absolute sweep output that the sweep reader must refuse (and its row in the doc).
+ALLOW=$'fmus/fmi2/src/uri.rs\t/tmp/(a%20b|a b|dir with %)/
+orchestrator/tests/untrusted_inputs.rs\t/tmp/x\\.csv
+docs/HARDENING.md\t/tmp/x\\.csv'
 
 B='(^|[^A-Za-z0-9_.~$}/-]|file:/*)' # what may precede an absolute path
 BAD="$B(/work/|/root([^A-Za-z0-9_.-]|$)|/(home|Users)/[A-Za-z0-9_]|(/var)?/tmp/[^[:space:]])"
@@ -59,6 +62,7 @@ must_fail=(
     'a.md:9:(FMPy 0.3.32, `/tmp/venv-fmi2`)'
     'a.md:10:/var/tmp/build/x'
     'a.rs:11:format!("/tmp/{}", name)'
+    'docs/HARDENING.md:12:case output = "/tmp/y.csv"'
 )
 must_pass=(
     'a.sh:1:logf="$(mktemp "${TMPDIR:-/tmp}/sahc-fuzz-$t.XXXXXX")"'
@@ -73,6 +77,7 @@ must_pass=(
     'a.md:10:the network/work/queue and src/root/x, homework/ and roots'
     'a.md:11:/home/<user>/ is a placeholder'
     'fmus/fmi2/src/uri.rs:12:            "file:///tmp/a%20b/res",'
+    'docs/HARDENING.md:13:case `output = "/tmp/x.csv"` / `"../../x.csv"`'
 )
 st=0
 for l in "${must_fail[@]}"; do
