@@ -430,7 +430,14 @@ impl Execution {
         Ok(())
     }
 
-    /// Step until the step count reaches `n_end`, recording after every step. If
+    /// The slave's request to end the simulation, if one asked (the run then ended there).
+    pub fn terminated(&self) -> Option<&crate::algorithm::Termination> {
+        self.algorithm.terminated()
+    }
+
+    /// Step until the step count reaches `n_end`, recording after every step, or until a
+    /// slave asks to end the simulation ([`terminated`](Self::terminated)): that step is
+    /// recorded (whatever the recording decimation) and the run ends without error. If
     /// `checkpoint` is `(n_ck, file)` and `n_ck` is passed, a checkpoint is written there.
     /// `progress(n)` is called every 1000 steps.
     pub fn run_until(
@@ -454,8 +461,20 @@ impl Execution {
             self.n += 1;
             self.fill_row();
             let t = self.time();
+            // a slave asked to end the simulation: this row is the last one, always recorded
+            let end = self
+                .algorithm
+                .terminated()
+                .is_some_and(|tm| self.n >= tm.step);
             for o in observers.iter_mut() {
-                o.record(self.n, t, &self.row)?;
+                if end {
+                    o.record_final(self.n, t, &self.row)?;
+                } else {
+                    o.record(self.n, t, &self.row)?;
+                }
+            }
+            if end {
+                break;
             }
             if let Some((nc, f)) = checkpoint {
                 if nc == self.n {
@@ -577,7 +596,7 @@ impl Execution {
         steps: u64,
         error: Option<String>,
     ) -> RunStats {
-        RunStats::new(
+        let mut s = RunStats::new(
             &self.names,
             self.algorithm.stats(),
             simulated_s,
@@ -586,7 +605,9 @@ impl Execution {
             self.algorithm.coupling_iterations,
             self.algorithm_name.clone(),
             error,
-        )
+        );
+        s.terminated_by_model = self.algorithm.terminated().cloned();
+        s
     }
 
     /// Run to `n_end` writing into `recorder` and the stats file; on a mid-run failure, the

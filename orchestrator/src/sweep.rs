@@ -222,6 +222,22 @@ pub struct CaseResult {
     pub input_error: bool,
     pub error: Option<String>,
     pub wall_s: f64,
+    /// The case ran to where a slave asked to end the simulation: "terminated by the
+    /// model", a success (`ok`), not a failure.
+    pub terminated_by_model: Option<crate::algorithm::Termination>,
+}
+
+impl CaseResult {
+    /// `"; terminated by the model: <instance> at t = <time> s"` or empty.
+    pub fn termination_note(&self) -> String {
+        match &self.terminated_by_model {
+            Some(t) => format!(
+                "; terminated by the model: {} at t = {} s",
+                t.instance, t.time
+            ),
+            None => String::new(),
+        }
+    }
 }
 
 /// Run every case on `threads` threads (in case order per thread pick-up; results in case
@@ -266,6 +282,7 @@ pub fn run_case(name: &str, opts: &RunOptions) -> CaseResult {
         output: opts.output.clone(),
         ok: r.is_ok(),
         input_error: r.as_ref().err().is_some_and(|e| e.is_input_error()),
+        terminated_by_model: r.as_ref().ok().and_then(|s| s.terminated_by_model.clone()),
         error: r.err().map(|e| e.to_string()),
         wall_s: t.elapsed().as_secs_f64(),
     }

@@ -353,7 +353,7 @@ fn without_dir(bytes: &[u8], dir: &[u8]) -> Vec<u8> {
 fn step_master(id: &str, m: &mut FmuSlave, t: f64, h: f64) {
     match m.do_step(t, h) {
         Ok(StepOutcome::Complete) => {}
-        Ok(StepOutcome::Discard) => {
+        Ok(StepOutcome::Discard | StepOutcome::Terminated { .. }) => {
             panic!("{id}: master importer: fmi2DoStep discarded at t = {t}")
         }
         Err(e) => panic!("{id}: master importer: {e}"),

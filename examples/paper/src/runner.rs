@@ -202,6 +202,10 @@ pub struct CaseResult {
     pub metrics: Option<CaseMetrics>,
     pub error: Option<String>,
     pub wall_s: f64,
+    /// "terminated by the model": a slave asked to end the simulation
+    /// (`fmi2Discard` with `fmi2Terminated`) at this instance and time; the case is kept
+    /// (metrics over the time simulated), not failed.
+    pub terminated_by_model: Option<String>,
     /// Decimated series (0.1 s): time and named columns (all for `keep_series`, else
     /// [`LIGHT_COLUMNS`]).
     #[serde(skip)]
@@ -271,7 +275,7 @@ pub fn run_case(
     progress: &mut dyn FnMut(f64),
 ) -> CaseResult {
     let t = Instant::now();
-    let r = (|| -> Result<CaseObserver> {
+    let r = (|| -> Result<(CaseObserver, Option<String>)> {
         let present = |k: &str| {
             k.split_once('.')
                 .is_some_and(|(i, _)| sys.components.iter().any(|c| c.name == i))
@@ -300,15 +304,18 @@ pub fn run_case(
             progress((n - last) as f64 * h);
             last = n;
         });
+        let ended = exe
+            .terminated()
+            .map(|t| format!("{} at t = {} s", t.instance, t.time));
         let term = exe.terminate();
         r.map_err(|e| anyhow!("at t = {:.3} s: {e}", exe.time()))?;
         term.map_err(|e| anyhow!("{e}"))?;
-        progress((n_end - last) as f64 * h);
-        Ok(obs)
+        progress((exe.step_count().max(last) - last) as f64 * h);
+        Ok((obs, ended))
     })();
     let wall_s = t.elapsed().as_secs_f64();
     match r {
-        Ok(obs) => {
+        Ok((obs, ended)) => {
             let mut series = BTreeMap::new();
             for c in obs.kept_columns() {
                 if let Some(v) = obs.column(&c) {
@@ -320,6 +327,7 @@ pub fn run_case(
                 metrics: Some(obs.metrics()),
                 error: None,
                 wall_s,
+                terminated_by_model: ended,
                 series_t: obs.series_t.clone(),
                 series,
             }
@@ -329,6 +337,7 @@ pub fn run_case(
             metrics: None,
             error: Some(format!("{e:#}")),
             wall_s,
+            terminated_by_model: None,
             series_t: Vec::new(),
             series: BTreeMap::new(),
         },
@@ -395,14 +404,19 @@ pub fn run_all(
                                 .unwrap_or_else(|| "system not available".into()),
                         ),
                         wall_s: 0.0,
+                        terminated_by_model: None,
                         series_t: Vec::new(),
                         series: BTreeMap::new(),
                     },
                 };
                 let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-                let status = match &r.error {
-                    None => format!("{} ({:.1} s)", spec.name, r.wall_s),
-                    Some(e) => format!(
+                let status = match (&r.error, &r.terminated_by_model) {
+                    (None, None) => format!("{} ({:.1} s)", spec.name, r.wall_s),
+                    (None, Some(t)) => format!(
+                        "{} ({:.1} s, terminated by the model: {t})",
+                        spec.name, r.wall_s
+                    ),
+                    (Some(e), _) => format!(
                         "{} FAILED: {}",
                         spec.name,
                         e.chars().take(120).collect::<String>()

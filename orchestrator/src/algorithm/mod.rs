@@ -264,6 +264,23 @@ pub struct FixedStepAlgorithm {
     stats: Vec<StepStats>,
     /// Total strong-coupling iterations (for reports).
     pub coupling_iterations: u64,
+    /// Set when a slave asked to end the simulation ([`StepOutcome::Terminated`]).
+    terminated: Option<Termination>,
+}
+
+/// A slave's request to end the simulation (`fmi2Discard` with `fmi2Terminated` true). The
+/// macro step in which it came is completed for every other slave and recorded; then the
+/// run ends normally.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Termination {
+    /// The instance that asked.
+    pub instance: String,
+    /// Base step count where the run ends: the end of the slave's own step (`n + d` for a
+    /// slave of decimation `d` that stepped from `n`), where its last outputs are published;
+    /// the other slaves step up to there.
+    pub step: u64,
+    /// `fmi2LastSuccessfulTime` of the slave [s] (the end of its step where it does not say).
+    pub time: f64,
 }
 
 fn loc_in(list: &mut Vec<u32>, vr: u32) -> usize {
@@ -415,6 +432,7 @@ impl FixedStepAlgorithm {
             states: vec![None; n],
             stats: vec![StepStats::default(); n],
             coupling_iterations: 0,
+            terminated: None,
         };
         alg.layout();
         // inputs
@@ -607,6 +625,12 @@ impl FixedStepAlgorithm {
         &self.stats
     }
 
+    /// The slave's request to end the simulation, once one has asked (the caller records the
+    /// step that has just been taken and stops).
+    pub fn terminated(&self) -> Option<&Termination> {
+        self.terminated.as_ref()
+    }
+
     /// Largest decimation (the stop time is rounded up to a multiple of it).
     pub fn max_decimation(&self) -> u64 {
         self.decimation.iter().copied().max().unwrap_or(1)
@@ -709,6 +733,19 @@ impl FixedStepAlgorithm {
         st.max_ns = st.max_ns.max(dt);
         match r {
             Ok(StepOutcome::Complete) => Ok(()),
+            Ok(StepOutcome::Terminated {
+                last_successful_time,
+            }) => {
+                // the first request counts; the others of the same step are the same end
+                if self.terminated.is_none() {
+                    self.terminated = Some(Termination {
+                        instance: self.names[i].clone(),
+                        step: n + self.decimation[i],
+                        time: last_successful_time.unwrap_or(t + h),
+                    });
+                }
+                Ok(())
+            }
             Ok(StepOutcome::Discard) => Err(AlgorithmError::Discard {
                 step: n,
                 time: t,
@@ -905,6 +942,10 @@ impl FixedStepAlgorithm {
                 self.get_outputs(slaves, m).map_err(err)?;
             }
             self.coupling_iterations += 1;
+            if self.terminated.is_some() {
+                // a slave that ended the simulation cannot be restored and stepped again
+                return Ok(());
+            }
             // residual on inputs fed from inside the group
             worst = (0.0, usize::MAX, 0.0);
             let mut ok = true;

@@ -3,6 +3,8 @@
 //!
 //! Exit codes: 0 success, 2 bad input (arguments, system file, FMU, `--set`, checkpoint),
 //! 3 simulation failure (an FMU error, a discarded step, non-convergence, writing results).
+//! A slave that asks to end the simulation (`fmi2Discard` with `fmi2Terminated`) ends the
+//! run with exit code 0; the summary line and `<output>.stats.json` name it.
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
@@ -203,13 +205,14 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             bar.finish_and_clear();
             let stats = r.map_err(exec_fail)?;
             eprintln!(
-                "sahc-master: {} -> {} ({} steps, {:.2} s wall, real-time factor {:.1}, master overhead {:.2} µs/step)",
+                "sahc-master: {} -> {} ({} steps, {:.2} s wall, real-time factor {:.1}, master overhead {:.2} µs/step){}",
                 o.system.display(),
                 o.output.display(),
                 stats.base_steps,
                 stats.wall_s,
                 stats.real_time_factor,
-                stats.master_overhead_per_step_us
+                stats.master_overhead_per_step_us,
+                stats.termination_note()
             );
             Ok(())
         }
@@ -267,10 +270,11 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             for r in &results {
                 match &r.error {
                     None => eprintln!(
-                        "ok    {} -> {} ({:.2} s)",
+                        "ok    {} -> {} ({:.2} s{})",
                         r.name,
                         r.output.display(),
-                        r.wall_s
+                        r.wall_s,
+                        r.termination_note()
                     ),
                     Some(e) => {
                         eprintln!("FAIL  {}: {e}", r.name);

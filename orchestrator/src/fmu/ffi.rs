@@ -156,6 +156,14 @@ pub type FnDeSerializeFMUstate =
     unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
 pub type FnDoStep =
     unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
+pub type fmi2StatusKind = c_int;
+/// `fmi2StatusKind` values asked after `fmi2Discard` (FMI 2.0.4, 4.2.3).
+pub const FMI2_LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
+pub const FMI2_TERMINATED: fmi2StatusKind = 3;
+pub type FnGetRealStatus =
+    unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status;
+pub type FnGetBooleanStatus =
+    unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
 
 /// Function pointers resolved from one FMU shared library. The `libloading::Library` that
 /// owns them is kept beside this table in [`super::FmuLibrary`] and outlives every instance.
@@ -185,4 +193,7 @@ pub struct Fmi2Api {
     pub serialized_fmu_state_size: Option<FnSerializedFMUstateSize>,
     pub serialize_fmu_state: Option<FnSerializeFMUstate>,
     pub deserialize_fmu_state: Option<FnDeSerializeFMUstate>,
+    /// Optional: asked after `fmi2Discard` (a slave that wants to end the simulation).
+    pub get_boolean_status: Option<FnGetBooleanStatus>,
+    pub get_real_status: Option<FnGetRealStatus>,
 }

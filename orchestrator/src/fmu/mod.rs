@@ -265,6 +265,8 @@ fn resolve(lib: &libloading::Library, file: &Path) -> Result<Fmi2Api, FmuError> 
         serialized_fmu_state_size: opt(lib, "fmi2SerializedFMUstateSize"),
         serialize_fmu_state: opt(lib, "fmi2SerializeFMUstate"),
         deserialize_fmu_state: opt(lib, "fmi2DeSerializeFMUstate"),
+        get_boolean_status: opt(lib, "fmi2GetBooleanStatus"),
+        get_real_status: opt(lib, "fmi2GetRealStatus"),
     })
 }
 
@@ -424,6 +426,35 @@ impl FmuSlave {
                     messages: self.recent_messages(),
                 })
             }
+        }
+    }
+
+    /// After `fmi2Discard`: does the slave ask to end the simulation
+    /// (`fmi2GetBooleanStatus(fmi2Terminated)`), and until when did it step
+    /// (`fmi2GetRealStatus(fmi2LastSuccessfulTime)`)? A missing function or a status other
+    /// than OK counts as "no" / "unknown".
+    fn discard_outcome(&mut self) -> StepOutcome {
+        let mut terminated: fmi2Boolean = 0;
+        let asked = match self.lib.api.get_boolean_status {
+            // SAFETY: live instance in the stepFailed state, where status queries are allowed.
+            Some(f) => (unsafe { f(self.c, FMI2_TERMINATED, &mut terminated) }) == FMI2_OK,
+            None => false,
+        };
+        if !(asked && terminated != 0) {
+            return StepOutcome::Discard;
+        }
+        let mut t: fmi2Real = f64::NAN;
+        let known = match self.lib.api.get_real_status {
+            // SAFETY: as above.
+            Some(f) => (unsafe { f(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }) == FMI2_OK,
+            None => false,
+        };
+        StepOutcome::Terminated {
+            last_successful_time: if known && t.is_finite() {
+                Some(t)
+            } else {
+                None
+            },
         }
     }
 
@@ -643,7 +674,7 @@ impl Slave for FmuSlave {
         // SAFETY: live instance, plain values.
         let s = unsafe { (self.lib.api.do_step)(self.c, t, h, 1) };
         if s == FMI2_DISCARD {
-            return Ok(StepOutcome::Discard);
+            return Ok(self.discard_outcome());
         }
         self.check("fmi2DoStep", s)?;
         Ok(StepOutcome::Complete)

@@ -56,6 +56,9 @@ impl Observer for CsvRecorder {
         if n % self.every != 0 {
             return Ok(());
         }
+        self.record_final(n, t, row)
+    }
+    fn record_final(&mut self, _n: u64, t: f64, row: &[f64]) -> Result<(), ObserverError> {
         use std::fmt::Write as _;
         self.line.clear();
         let _ = write!(self.line, "{t:?}");

@@ -19,6 +19,11 @@ pub trait Observer {
     /// Called at every recorded communication point: step count `n`, time `t` [s] and one
     /// value per column (Integers and Booleans as f64, exact).
     fn record(&mut self, n: u64, t: f64, row: &[f64]) -> Result<(), ObserverError>;
+    /// The last row of a run a slave ended ([`crate::algorithm::Termination`]): recorded
+    /// even where the recording decimation would skip it. Default: [`record`](Self::record).
+    fn record_final(&mut self, n: u64, t: f64, row: &[f64]) -> Result<(), ObserverError> {
+        self.record(n, t, row)
+    }
     /// Flush and make the results durable (atomic rename). Called on success and after a
     /// mid-run simulation failure, so the rows so far are kept.
     fn finish(&mut self) -> Result<(), ObserverError>;

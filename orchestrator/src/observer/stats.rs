@@ -34,6 +34,9 @@ pub struct RunStats {
     pub instances: Vec<InstanceStats>,
     /// Error that ended the run, if any.
     pub error: Option<String>,
+    /// A slave that ended the run by asking to terminate (`fmi2Discard` with
+    /// `fmi2Terminated`): instance, step and time. The run is then a success.
+    pub terminated_by_model: Option<crate::algorithm::Termination>,
 }
 
 impl RunStats {
@@ -81,6 +84,19 @@ impl RunStats {
             algorithm,
             instances,
             error,
+            terminated_by_model: None,
+        }
+    }
+
+    /// `"; terminated by the model: <instance> at t = <time> s"` for a run a slave ended,
+    /// else empty (appended to the summary lines of `run` and `sweep`).
+    pub fn termination_note(&self) -> String {
+        match &self.terminated_by_model {
+            Some(t) => format!(
+                "; terminated by the model: {} at t = {} s",
+                t.instance, t.time
+            ),
+            None => String::new(),
         }
     }
 

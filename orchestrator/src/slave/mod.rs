@@ -11,13 +11,18 @@ pub mod mock;
 use modeldesc::ModelDescription;
 
 /// Result of a successful `do_step` call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
     /// The step reached `t + h`.
     Complete,
     /// The slave could not complete the step but stays usable (`fmi2Discard`); the master
     /// treats this as a simulation failure at this step (fixed-step algorithms cannot retry).
     Discard,
+    /// The slave returned `fmi2Discard` and asks to end the simulation
+    /// (`fmi2GetBooleanStatus(fmi2Terminated)` true, e.g. the Reference FMUs' Stair): the
+    /// master records this step and ends the run normally. `last_successful_time` is
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` where the slave reports it.
+    Terminated { last_successful_time: Option<f64> },
 }
 
 /// An opaque handle to a state saved inside the slave ([`Slave::save_state`]).
