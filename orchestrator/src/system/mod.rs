@@ -62,6 +62,7 @@ pub mod check;
 mod error;
 pub mod osp;
 pub mod ssp;
+pub mod ssp_export;
 pub mod xml;
 
 pub use check::{check, check_with};

@@ -856,7 +856,9 @@ pub fn read_archive(path: &Path, opts: &LoadOptions) -> Result<Loaded, SystemErr
 }
 
 /// Assemble an `.ssp` archive: `ssd` (a `.ssd` file, or a directory holding
-/// `SystemStructure.ssd`) is stored as `SystemStructure.ssd` at the root; every `.ssv` it binds
+/// `SystemStructure.ssd`) is stored as `SystemStructure.ssd` at the root, with each component's
+/// parameter values and the OSP step annotations added for other SSP tools
+/// ([`super::ssp_export`]); every `.ssv` it binds
 /// is stored under its relative path; every component's FMU is stored under its `source` path
 /// (e.g. `resources/barge_motion.fmu`), taken from beside the `.ssd` if there, else from
 /// `fmu_dir` by file name (the packaged `target/fmu/<id>.fmu`). Written atomically to `out`.
@@ -893,7 +895,9 @@ pub fn pack(
         dir: dir.clone(),
         archive: None,
     };
-    let (_, refs) = parse_ssd(&file, &text, &files, &opts, ssd.clone())?;
+    let (loaded, refs) = parse_ssd(&file, &text, &files, &opts, ssd.clone())?;
+    // parameters on each component, OSP step annotations (super::ssp_export)
+    let packed = super::ssp_export::packed_ssd(&file, &text, &loaded)?;
 
     let out_s = out.display().to_string();
     let wio = |e: std::io::Error| SystemError::Io {
@@ -912,7 +916,7 @@ pub fn pack(
         zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
     let result = (|| {
         zw.start_file(SSD_NAME, deflate).map_err(wzip)?;
-        zw.write_all(text.as_bytes()).map_err(wio)?;
+        zw.write_all(packed.as_bytes()).map_err(wio)?;
         let mut done = std::collections::BTreeSet::new();
         for src in &refs.ssvs {
             let name = member_name(src);

@@ -256,10 +256,17 @@ fn ssp_archive_round_trip() {
     .unwrap();
     let direct = load_with(fixture("good.ssd"), &opts()).unwrap().system;
     assert_eq!(l.system.components.len(), 3);
+    // the packed description restates each component's final values on the component (for
+    // tools that read only component-level bindings): the same values, the last one per variable
+    let effective = |p: &[(String, super::Value)]| {
+        p.iter()
+            .cloned()
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
     for (a, b) in l.system.components.iter().zip(&direct.components) {
         assert_eq!(
-            (&a.name, a.decimation, &a.parameters),
-            (&b.name, b.decimation, &b.parameters)
+            (&a.name, a.decimation, effective(&a.parameters)),
+            (&b.name, b.decimation, effective(&b.parameters))
         );
         assert!(a.fmu.is_file(), "{}", a.fmu.display());
         assert_eq!(
