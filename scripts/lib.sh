@@ -93,7 +93,7 @@ ensure_system_packages() {
     echo "system packages: installed and checked"
 }
 
-# True when .venv holds fmpy, libcosimpy and pythonfmu at the versions of
+# True when .venv holds fmpy, libcosimpy, pythonfmu and xmlschema at the versions of
 # tests/python/requirements.txt, and they import.
 venv_is_complete() {
     [ -x "$VENV/bin/python" ] && "$VENV/bin/python" - "$PY_REQUIREMENTS" <<'PY' >/dev/null 2>&1
@@ -104,14 +104,14 @@ for line in open(sys.argv[1]):
     if line:
         name, want = line.split('==')
         assert version(name) == want, (name, version(name), want)
-import fmpy, libcosimpy, pythonfmu  # noqa: F401
+import fmpy, libcosimpy, pythonfmu, xmlschema  # noqa: F401
 PY
 }
 
 # .venv with the Python packages at the tested versions (tests/python/requirements.txt).
 ensure_venv() {
     if venv_is_complete; then
-        echo "python venv: $VENV (fmpy, libcosimpy, pythonfmu at the pinned versions)"
+        echo "python venv: $VENV (fmpy, libcosimpy, pythonfmu, xmlschema at the pinned versions)"
         return
     fi
     log "creating $VENV (pip install -r tests/python/requirements.txt)"

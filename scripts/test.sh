@@ -28,7 +28,7 @@ report() {
 
 stage "set-up detection test (libclang for bindgen)" ./tests/shell/libclang_detection.sh
 stage "system packages" ensure_system_packages
-stage "python venv (fmpy, libcosimpy)" ensure_venv
+stage "python venv (fmpy, libcosimpy, xmlschema)" ensure_venv
 FMU_DIR="$(target_dir)/fmu"
 stage "cargo xtask package -> $FMU_DIR" cargo xtask package
 # Release: the packaging step has already built every dependency in release, so the tests
@@ -38,6 +38,7 @@ stage "fmpy validate/simulate + libcosim on $FMU_DIR/*.fmu" "$VENV/bin/python" t
 MASTER="$(target_dir)/release/sahc-master"
 stage "sahc-master binary" cargo build --release -p orchestrator --bin sahc-master
 stage "libcosim vs sahc-master Jacobi (salvage OSP, 120 s)" "$VENV/bin/python" tests/python/libcosim_salvage.py "$FMU_DIR" "$MASTER"
+stage "packed .ssp: SSP 1.0 schema, parameters and series in libcosim vs sahc-master (60 s)" "$VENV/bin/python" tests/python/libcosim_ssp.py "$FMU_DIR" "$MASTER"
 stage "fuzz smoke (cargo-fuzz, every target 15 s + committed regressions)" env SMOKE_SECONDS=15 ./scripts/fuzz.sh smoke
 stage "third-party FMUs (pythonfmu) in sahc-master vs fmpy/libcosim" "$VENV/bin/python" tests/python/check_thirdparty.py --master "$MASTER"
 report

@@ -31,6 +31,37 @@ pub enum Recording {
     Variables(Vec<(String, String)>),
 }
 
+/// When the connected inputs get their initial values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitTransfer {
+    /// After `fmi2ExitInitializationMode` (the default): the outputs of the initialized slaves
+    /// are settled through the connections ([`FixedStepAlgorithm::initialize`]: passes in
+    /// stepping order), so the first step starts from consistent coupling values.
+    #[default]
+    AfterInitialization,
+    /// As libcosim 0.11's `fixed_step_algorithm` does it, for cross-checks: in Initialization
+    /// Mode, outputs read once before the start values are set, then one Jacobi pass (every
+    /// input set from the buffer, then every output read) per instance; after
+    /// `fmi2ExitInitializationMode` the outputs are read once more, without setting inputs
+    /// again. The first step's inputs are then the outputs right after initialization, which
+    /// an FMU computes from the inputs it got in Initialization Mode (where FMUs that compute
+    /// their outputs only at the exit still give their start values).
+    InInitializationMode,
+}
+
+impl std::str::FromStr for InitTransfer {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "after-initialization" => Ok(InitTransfer::AfterInitialization),
+            "initialization-mode" => Ok(InitTransfer::InInitializationMode),
+            other => Err(format!(
+                "initial transfer {other:?}: expected after-initialization or initialization-mode"
+            )),
+        }
+    }
+}
+
 /// Why an execution failed. [`is_input_error`](ExecError::is_input_error) tells bad input
 /// (system, FMU, values: exit code 2) from a simulation failure (exit code 3).
 #[derive(Debug, thiserror::Error)]
@@ -137,6 +168,7 @@ pub struct Execution {
     locations: Vec<Location>,
     row: Vec<f64>,
     initialized: bool,
+    init_transfer: InitTransfer,
 }
 
 impl Execution {
@@ -295,6 +327,7 @@ impl Execution {
             locations,
             row,
             initialized: false,
+            init_transfer: InitTransfer::default(),
         })
     }
 
@@ -338,6 +371,12 @@ impl Execution {
         Ok(x as u64)
     }
 
+    /// Choose when the connected inputs get their initial values (before
+    /// [`initialize`](Self::initialize)).
+    pub fn set_init_transfer(&mut self, t: InitTransfer) {
+        self.init_transfer = t;
+    }
+
     /// Set up, enter initialization, apply `values` (instance index, variable, value — start
     /// values and parameters, later ones win), exit initialization, settle the connections.
     /// `stop` is passed to the slaves' `setup` (rounded up to the largest decimation).
@@ -379,6 +418,11 @@ impl Execution {
             s.setup(self.t0, stop_rounded).map_err(ExecError::Init)?;
             s.enter_initialization().map_err(ExecError::Init)?;
         }
+        let in_init_mode = self.init_transfer == InitTransfer::InInitializationMode;
+        if in_init_mode {
+            self.algorithm
+                .transfer_pass(&mut self.slaves, self.t0, false)?;
+        }
         for (i, _ty, vr, v) in &resolved {
             let s = &mut self.slaves[*i];
             let r = match v {
@@ -389,10 +433,22 @@ impl Execution {
             };
             r.map_err(ExecError::Init)?;
         }
+        if in_init_mode {
+            for _ in 0..self.slaves.len() {
+                self.algorithm
+                    .transfer_pass(&mut self.slaves, self.t0, true)?;
+            }
+        }
         for s in &mut self.slaves {
             s.exit_initialization().map_err(ExecError::Init)?;
         }
-        self.algorithm.initialize(&mut self.slaves, self.t0)?;
+        if in_init_mode {
+            self.algorithm
+                .transfer_pass(&mut self.slaves, self.t0, false)?;
+            self.algorithm.prepare_states(&mut self.slaves, self.t0)?;
+        } else {
+            self.algorithm.initialize(&mut self.slaves, self.t0)?;
+        }
         self.initialized = true;
         Ok(())
     }

@@ -5,7 +5,7 @@
 //! write or restart from a checkpoint.
 
 use crate::algorithm::{AlgorithmConfig, AlgorithmKind, StrongCoupling};
-use crate::execution::{ExecError, Execution, Recording};
+use crate::execution::{ExecError, Execution, InitTransfer, Recording};
 use crate::fmu::FmuLibrary;
 use crate::observer::csv::CsvRecorder;
 use crate::observer::stats::RunStats;
@@ -41,6 +41,8 @@ pub struct RunOptions {
     pub checkpoint_file: Option<PathBuf>,
     /// Restart from this checkpoint.
     pub restart: Option<PathBuf>,
+    /// When connected inputs get their initial values (default: after initialization).
+    pub init_transfer: InitTransfer,
 }
 
 impl RunOptions {
@@ -60,6 +62,7 @@ impl RunOptions {
             checkpoint_at: None,
             checkpoint_file: None,
             restart: None,
+            init_transfer: InitTransfer::default(),
         }
     }
 }
@@ -177,6 +180,7 @@ pub fn build(
     for (i, v, x) in &opts.sets {
         values.push((i.clone(), v.clone(), Value::String(x.clone())));
     }
+    exe.set_init_transfer(opts.init_transfer);
     exe.initialize(&values, Some(stop))?;
     Ok((exe, stop))
 }

@@ -806,6 +806,61 @@ impl FixedStepAlgorithm {
         Ok(())
     }
 
+    /// One transfer pass over every instance, Jacobi-style: with `set`, every instance first
+    /// gets its inputs from the buffer; then the outputs of all are read into it (one
+    /// initialization iteration of libcosim's `fixed_step_algorithm`, see
+    /// [`crate::execution::InitTransfer::InInitializationMode`]).
+    pub fn transfer_pass(
+        &mut self,
+        slaves: &mut [Box<dyn Slave>],
+        t0: f64,
+        set: bool,
+    ) -> Result<(), AlgorithmError> {
+        if slaves.len() != self.ports.len() {
+            return Err(AlgorithmError::Config(
+                "number of slaves differs from the plan".into(),
+            ));
+        }
+        let err = |e| AlgorithmError::Slave {
+            step: 0,
+            time: t0,
+            source: e,
+        };
+        if set {
+            for i in 0..slaves.len() {
+                self.set_inputs(slaves, i, false).map_err(err)?;
+            }
+        }
+        for i in 0..slaves.len() {
+            self.get_outputs(slaves, i).map_err(err)?;
+        }
+        Ok(())
+    }
+
+    /// Save the FMU states strong coupling needs (after initialization, once).
+    pub fn prepare_states(
+        &mut self,
+        slaves: &mut [Box<dyn Slave>],
+        t0: f64,
+    ) -> Result<(), AlgorithmError> {
+        for u in 0..self.plan.len() {
+            if self.plan[u].strong {
+                for k in 0..self.plan[u].members.len() {
+                    let m = self.plan[u].members[k];
+                    if self.states[m].is_none() {
+                        self.states[m] =
+                            Some(slaves[m].save_state().map_err(|e| AlgorithmError::Slave {
+                                step: 0,
+                                time: t0,
+                                source: e,
+                            })?);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Take macro step `n → n+1` (time `t0 + n·h` to `t0 + (n+1)·h`).
     pub fn step(
         &mut self,

@@ -71,6 +71,10 @@ enum Cmd {
         /// Restart from a checkpoint written by the same system.
         #[arg(long)]
         restart: Option<PathBuf>,
+        /// When connected inputs get their initial values: after-initialization, or
+        /// initialization-mode as libcosim does (for cross-checks).
+        #[arg(long, default_value = "after-initialization")]
+        init_transfer: String,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -148,6 +152,7 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             checkpoint_at,
             checkpoint_file,
             restart,
+            init_transfer,
             quiet,
         } => {
             let mut o = RunOptions::new(system, output);
@@ -184,6 +189,9 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             o.checkpoint_at = checkpoint_at;
             o.checkpoint_file = checkpoint_file;
             o.restart = restart;
+            o.init_transfer = init_transfer
+                .parse()
+                .map_err(|e: String| bad(anyhow::anyhow!("--init-transfer: {e}")))?;
             let bar = if quiet {
                 indicatif::ProgressBar::hidden()
             } else {
