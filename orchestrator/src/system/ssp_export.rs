@@ -241,10 +241,10 @@ impl Rewriter<'_> {
         }
     }
 
-    /// Split the whitespace run that ends at `at` off the output (so that an insertion goes on
+    /// Split the trailing run of blanks off the output (so that an insertion goes on
     /// its own line before the next tag); returns it.
     fn take_trailing_ws(&mut self) -> String {
-        let keep = self.out.trim_end_matches(|c| c == ' ' || c == '\t').len();
+        let keep = self.out.trim_end_matches([' ', '\t']).len();
         let ws = self.out[keep..].to_string();
         self.out.truncate(keep);
         ws
@@ -302,8 +302,11 @@ impl Rewriter<'_> {
                     }
                     if matches!(parent, Some(Frame::Root))
                         && !self.experiment_seen
-                        && !(in_ssd && matches!(local.as_str(), "System" | "DefaultExperiment"))
-                        && !(in_ssc && matches!(local.as_str(), "Enumerations" | "Units"))
+                        && !((in_ssd || in_ssc)
+                            && matches!(
+                                local.as_str(),
+                                "System" | "DefaultExperiment" | "Enumerations" | "Units"
+                            ))
                     {
                         // no default experiment in the source: add one here, before MetaData /
                         // Annotations of the root
