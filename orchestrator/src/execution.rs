@@ -32,6 +32,37 @@ pub enum Recording {
     Variables(Vec<(String, String)>),
 }
 
+/// When the connected inputs get their initial values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitTransfer {
+    /// After `fmi2ExitInitializationMode` (the default): the outputs of the initialized slaves
+    /// are settled through the connections ([`FixedStepAlgorithm::initialize`]: passes in
+    /// stepping order), so the first step starts from consistent coupling values.
+    #[default]
+    AfterInitialization,
+    /// As libcosim 0.11's `fixed_step_algorithm` does it, for cross-checks: in Initialization
+    /// Mode, outputs read once before the start values are set, then one Jacobi pass (every
+    /// input set from the buffer, then every output read) per instance; after
+    /// `fmi2ExitInitializationMode` the outputs are read once more, without setting inputs
+    /// again. The first step's inputs are then the outputs right after initialization, which
+    /// an FMU computes from the inputs it got in Initialization Mode (where FMUs that compute
+    /// their outputs only at the exit still give their start values).
+    InInitializationMode,
+}
+
+impl std::str::FromStr for InitTransfer {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "after-initialization" => Ok(InitTransfer::AfterInitialization),
+            "initialization-mode" => Ok(InitTransfer::InInitializationMode),
+            other => Err(format!(
+                "initial transfer {other:?}: expected after-initialization or initialization-mode"
+            )),
+        }
+    }
+}
+
 /// Why an execution failed. [`is_input_error`](ExecError::is_input_error) tells bad input
 /// (system, FMU, values: exit code 2) from a simulation failure (exit code 3).
 #[derive(Debug, thiserror::Error)]
@@ -148,6 +179,7 @@ pub struct Execution {
     locations: Vec<Location>,
     row: Vec<f64>,
     initialized: bool,
+    init_transfer: InitTransfer,
 }
 
 impl Execution {
@@ -306,6 +338,7 @@ impl Execution {
             locations,
             row,
             initialized: false,
+            init_transfer: InitTransfer::default(),
         })
     }
 
@@ -349,6 +382,12 @@ impl Execution {
         Ok(x as u64)
     }
 
+    /// Choose when the connected inputs get their initial values (before
+    /// [`initialize`](Self::initialize)).
+    pub fn set_init_transfer(&mut self, t: InitTransfer) {
+        self.init_transfer = t;
+    }
+
     /// Set up, enter initialization, apply `values` (instance index, variable, value — start
     /// values and parameters, later ones win), exit initialization, settle the connections.
     /// `stop` is passed to the slaves' `setup` (rounded up to the largest decimation).
@@ -390,6 +429,11 @@ impl Execution {
             s.setup(self.t0, stop_rounded).map_err(ExecError::Init)?;
             s.enter_initialization().map_err(ExecError::Init)?;
         }
+        let in_init_mode = self.init_transfer == InitTransfer::InInitializationMode;
+        if in_init_mode {
+            self.algorithm
+                .transfer_pass(&mut self.slaves, self.t0, false)?;
+        }
         for (i, _ty, vr, v) in &resolved {
             let s = &mut self.slaves[*i];
             let r = match v {
@@ -400,10 +444,22 @@ impl Execution {
             };
             r.map_err(ExecError::Init)?;
         }
+        if in_init_mode {
+            for _ in 0..self.slaves.len() {
+                self.algorithm
+                    .transfer_pass(&mut self.slaves, self.t0, true)?;
+            }
+        }
         for s in &mut self.slaves {
             s.exit_initialization().map_err(ExecError::Init)?;
         }
-        self.algorithm.initialize(&mut self.slaves, self.t0)?;
+        if in_init_mode {
+            self.algorithm
+                .transfer_pass(&mut self.slaves, self.t0, false)?;
+            self.algorithm.prepare_states(&mut self.slaves, self.t0)?;
+        } else {
+            self.algorithm.initialize(&mut self.slaves, self.t0)?;
+        }
         self.initialized = true;
         Ok(())
     }
@@ -441,7 +497,14 @@ impl Execution {
         Ok(())
     }
 
-    /// Step until the step count reaches `n_end`, recording after every step. If
+    /// The slave's request to end the simulation, if one asked (the run then ended there).
+    pub fn terminated(&self) -> Option<&crate::algorithm::Termination> {
+        self.algorithm.terminated()
+    }
+
+    /// Step until the step count reaches `n_end`, recording after every step, or until a
+    /// slave asks to end the simulation ([`terminated`](Self::terminated)): that step is
+    /// recorded (whatever the recording decimation) and the run ends without error. If
     /// `checkpoint` is `(n_ck, file)` and `n_ck` is passed, a checkpoint is written there.
     /// `progress(n)` is called every 1000 steps.
     pub fn run_until(
@@ -465,8 +528,20 @@ impl Execution {
             self.n += 1;
             self.fill_row();
             let t = self.time();
+            // a slave asked to end the simulation: this row is the last one, always recorded
+            let end = self
+                .algorithm
+                .terminated()
+                .is_some_and(|tm| self.n >= tm.step);
             for o in observers.iter_mut() {
-                o.record(self.n, t, &self.row)?;
+                if end {
+                    o.record_final(self.n, t, &self.row)?;
+                } else {
+                    o.record(self.n, t, &self.row)?;
+                }
+            }
+            if end {
+                break;
             }
             if let Some((nc, f)) = checkpoint {
                 if nc == self.n {
@@ -611,7 +686,7 @@ impl Execution {
         steps: u64,
         error: Option<String>,
     ) -> RunStats {
-        RunStats::new(
+        let mut s = RunStats::new(
             &self.names,
             self.algorithm.stats(),
             simulated_s,
@@ -620,7 +695,9 @@ impl Execution {
             self.algorithm.coupling_iterations,
             self.algorithm_name.clone(),
             error,
-        )
+        );
+        s.terminated_by_model = self.algorithm.terminated().cloned();
+        s
     }
 
     /// Run to `n_end` writing into `recorder` and the stats file; on a mid-run failure, the

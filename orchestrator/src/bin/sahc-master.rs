@@ -4,6 +4,8 @@
 //! Exit codes: 0 success, 2 bad input (arguments, system file, FMU, `--set`, checkpoint),
 //! 3 simulation failure (an FMU error, a discarded step, non-convergence, writing results),
 //! 4 `sweep gather`: cases missing, failed or torn (named, with the resubmit command).
+//! A slave that asks to end the simulation (`fmi2Discard` with `fmi2Terminated`) ends the
+//! run with exit code 0; the summary line and `<output>.stats.json` name it.
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
@@ -82,6 +84,10 @@ enum Cmd {
         /// Restart from a checkpoint written by the same system.
         #[arg(long)]
         restart: Option<PathBuf>,
+        /// When connected inputs get their initial values: after-initialization, or
+        /// initialization-mode as libcosim does (for cross-checks).
+        #[arg(long, default_value = "after-initialization")]
+        init_transfer: String,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -186,6 +192,7 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             checkpoint_at,
             checkpoint_file,
             restart,
+            init_transfer,
             quiet,
         } => {
             let mut o = RunOptions::new(system, output);
@@ -222,6 +229,9 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             o.checkpoint_at = checkpoint_at;
             o.checkpoint_file = checkpoint_file;
             o.restart = restart;
+            o.init_transfer = init_transfer
+                .parse()
+                .map_err(|e: String| bad(anyhow::anyhow!("--init-transfer: {e}")))?;
             let bar = if quiet {
                 indicatif::ProgressBar::hidden()
             } else {
@@ -243,13 +253,14 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             bar.finish_and_clear();
             let stats = r.map_err(exec_fail)?;
             eprintln!(
-                "sahc-master: {} -> {} ({} steps, {:.2} s wall, real-time factor {:.1}, master overhead {:.2} µs/step)",
+                "sahc-master: {} -> {} ({} steps, {:.2} s wall, real-time factor {:.1}, master overhead {:.2} µs/step){}",
                 o.system.display(),
                 o.output.display(),
                 stats.base_steps,
                 stats.wall_s,
                 stats.real_time_factor,
-                stats.master_overhead_per_step_us
+                stats.master_overhead_per_step_us,
+                stats.termination_note()
             );
             Ok(())
         }
@@ -313,10 +324,11 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             for r in &results {
                 match &r.error {
                     None => eprintln!(
-                        "ok    {} -> {} ({:.2} s)",
+                        "ok    {} -> {} ({:.2} s{})",
                         r.name,
                         r.output.display(),
-                        r.wall_s
+                        r.wall_s,
+                        r.termination_note()
                     ),
                     Some(e) => {
                         eprintln!("FAIL  {}: {e}", r.name);
