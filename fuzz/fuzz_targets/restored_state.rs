@@ -204,7 +204,7 @@ fn dump_seeds() {
                 }
             }
         }
-        let mut one = |name: &str, sel: u8, s: Vec<u8>| {
+        let one = |name: &str, sel: u8, s: Vec<u8>| {
             put(&format!("{name}_raw"), sel, &s);
             put(&format!("{name}_sealed"), sel | SEALED, body_of(&s));
         };
