@@ -540,7 +540,7 @@ fn sweep_outputs_stay_inside_the_output_dir_and_never_collide() {
     let sys = env.chain_osp();
     let o = sweep(&env, &sys, "output_dir = \"../elsewhere\"", "[[case]]\nname = \"a\"\n");
     expect(&o, 2, &["sw.toml", "output_dir"]);
-    let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\noutput = \"/tmp/x.csv\"\n");
+    let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\noutput = \"/abs/x.csv\"\n");
     expect(&o, 2, &["case a", "relative path"]);
     let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\noutput = \"../../x.csv\"\n");
     expect(&o, 2, &["case a", "relative path"]);
