@@ -33,7 +33,10 @@ use std::ptr::null_mut;
 #[path = "lstm_small.rs"]
 mod lstm;
 
-const BARGE_RES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fmus/barge_motion/resources");
+const BARGE_RES: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../fmus/barge_motion/resources"
+);
 
 const SEALED: u8 = 0x80;
 
@@ -196,7 +199,8 @@ fn dump_seeds() {
         let mut exe = execution();
         let mut obs: [&mut dyn orchestrator::observer::Observer; 0] = [];
         let f = dir().join("seed-ck.bin");
-        if exe.run_until(3, &mut obs, None, &mut |_| {}).is_ok() && exe.save_checkpoint(&f).is_ok() {
+        if exe.run_until(3, &mut obs, None, &mut |_| {}).is_ok() && exe.save_checkpoint(&f).is_ok()
+        {
             if let Ok(ck) = std::fs::read(&f) {
                 put("checkpoint_raw", 0, &ck);
                 if let Ok(body) = orchestrator::checkpoint::open(&ck) {
@@ -208,11 +212,27 @@ fn dump_seeds() {
             put(&format!("{name}_raw"), sel, &s);
             put(&format!("{name}_sealed"), sel | SEALED, body_of(&s));
         };
-        one("barge", 1, real_state::<barge_motion::BargeMotion>(&Ctx::new(BARGE_RES)));
-        one("wiener", 2, real_state::<predictor_wiener::WienerFmu>(&Ctx::none()));
-        one("sahc", 3, real_state::<sahc_cylinder::SahcCylinder>(&Ctx::none()));
+        one(
+            "barge",
+            1,
+            real_state::<barge_motion::BargeMotion>(&Ctx::new(BARGE_RES)),
+        );
+        one(
+            "wiener",
+            2,
+            real_state::<predictor_wiener::WienerFmu>(&Ctx::none()),
+        );
+        one(
+            "sahc",
+            3,
+            real_state::<sahc_cylinder::SahcCylinder>(&Ctx::none()),
+        );
         #[cfg(feature = "lstm")]
-        one("lstm", 4, real_state::<predictor_lstm::LstmFmu>(&Ctx::new(lstm::resources())));
+        one(
+            "lstm",
+            4,
+            real_state::<predictor_lstm::LstmFmu>(&Ctx::new(lstm::resources())),
+        );
     });
 }
 

@@ -15,7 +15,11 @@ const TAIL: &str = r#"</Tool></VendorAnnotations>
 "#;
 
 fn nested(depth: usize) -> String {
-    format!("{HEAD}{}{}{TAIL}", "<a>".repeat(depth), "</a>".repeat(depth))
+    format!(
+        "{HEAD}{}{}{TAIL}",
+        "<a>".repeat(depth),
+        "</a>".repeat(depth)
+    )
 }
 
 #[test]
@@ -23,12 +27,19 @@ fn a_million_nested_vendor_elements_are_refused_on_a_small_stack() {
     let xml = nested(1_000_000);
     let r = std::thread::Builder::new()
         .stack_size(2 << 20)
-        .spawn(move || modeldesc::from_xml("deep.xml", &xml).map(|_| ()).map_err(|e| e.to_string()))
+        .spawn(move || {
+            modeldesc::from_xml("deep.xml", &xml)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        })
         .unwrap()
         .join()
         .expect("the parser thread crashed");
     let e = r.unwrap_err();
-    assert!(e.contains("deep.xml") && e.contains("line 4") && e.contains("nested more than"), "{e}");
+    assert!(
+        e.contains("deep.xml") && e.contains("line 4") && e.contains("nested more than"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -182,11 +182,14 @@ pub fn extract<R: Read + Seek>(
         let Some(rel) = m.enclosed_name() else {
             return Err(format!("member {name:?}: path leaves the archive"));
         };
-        if m.unix_mode().is_some_and(|mode| mode & 0o170000 == 0o120000) {
+        if m.unix_mode()
+            .is_some_and(|mode| mode & 0o170000 == 0o120000)
+        {
             return Err(format!("member {name:?}: symbolic links are not accepted"));
         }
         let dest = root.join(rel);
-        let ioe = |e: std::io::Error| format!("member {name:?}: cannot write {}: {e}", dest.display());
+        let ioe =
+            |e: std::io::Error| format!("member {name:?}: cannot write {}: {e}", dest.display());
         if m.is_dir() {
             std::fs::create_dir_all(&dest).map_err(ioe)?;
             continue;
@@ -195,7 +198,9 @@ pub fn extract<R: Read + Seek>(
             std::fs::create_dir_all(p).map_err(ioe)?;
         }
         let left_archive = limits.max_bytes - out.bytes.min(limits.max_bytes);
-        let left_live = limits.max_live_bytes.saturating_sub(LIVE.load(Ordering::Relaxed));
+        let left_live = limits
+            .max_live_bytes
+            .saturating_sub(LIVE.load(Ordering::Relaxed));
         let by_ratio = limits
             .max_ratio
             .saturating_mul(m.compressed_size().max(1))
@@ -256,6 +261,8 @@ mod tests {
         assert_eq!(l.max_live_bytes, 3 << 20);
         assert!(ArchiveLimits::default().parse_overrides("size=1").is_err());
         assert!(ArchiveLimits::default().parse_overrides("bytes=0").is_err());
-        assert!(ArchiveLimits::default().parse_overrides("bytes=99999999999G").is_err());
+        assert!(ArchiveLimits::default()
+            .parse_overrides("bytes=99999999999G")
+            .is_err());
     }
 }

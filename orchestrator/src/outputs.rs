@@ -21,14 +21,15 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 
 fn normal(p: &Path) -> PathBuf {
     let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-    abs.components().filter(|c| *c != Component::CurDir).collect()
+    abs.components()
+        .filter(|c| *c != Component::CurDir)
+        .collect()
 }
 
 /// A path that stays below the directory it is joined to: relative, no `..`.
 pub fn stays_inside(p: &Path) -> bool {
     !p.as_os_str().is_empty()
-        && p
-            .components()
+        && p.components()
             .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
 }
 
@@ -78,7 +79,11 @@ pub fn check_sweep(
     cases: &[(String, RunOptions)],
 ) -> Result<(), String> {
     for (name, o) in cases {
-        let rel = o.output.strip_prefix(out_dir).ok().filter(|r| stays_inside(r));
+        let rel = o
+            .output
+            .strip_prefix(out_dir)
+            .ok()
+            .filter(|r| stays_inside(r));
         if rel.is_none() {
             return Err(format!(
                 "case {name}: output {} is not inside the output directory {}",
@@ -94,7 +99,11 @@ pub fn check_sweep(
                         "case {name}: output {} is an input ({}{}): refusing to overwrite it",
                         o.output.display(),
                         input.display(),
-                        if other == name { String::new() } else { format!(", of case {other}") }
+                        if other == name {
+                            String::new()
+                        } else {
+                            format!(", of case {other}")
+                        }
                     ));
                 }
             }

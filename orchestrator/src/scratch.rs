@@ -50,7 +50,10 @@ pub fn dir() -> io::Result<PathBuf> {
         }
         s.dir = Some(b.tempdir()?);
     }
-    Ok(s.dir.as_ref().map(|d| d.path().to_path_buf()).unwrap_or_default())
+    Ok(s.dir
+        .as_ref()
+        .map(|d| d.path().to_path_buf())
+        .unwrap_or_default())
 }
 
 /// A directory of its own below [`dir`] (e.g. one unpacked archive). It lives until

@@ -31,7 +31,10 @@ fn a_flat_800_kb_file_parses_in_linear_time_with_right_lines() {
     // 10x the input: about 10x the time (quadratic would be 100x). Generous for a loaded
     // machine, and an absolute bound (the quadratic version took minutes at this size).
     assert!(t_big < 5.0, "{t_big} s for {} bytes", big.len());
-    assert!(t_big < 40.0 * t_small.max(1e-3), "small {t_small} s, big {t_big} s");
+    assert!(
+        t_big < 40.0 * t_small.max(1e-3),
+        "small {t_small} s, big {t_big} s"
+    );
 }
 
 #[test]
@@ -40,12 +43,19 @@ fn a_million_nested_elements_are_refused_on_a_sweep_worker_stack() {
     let doc = format!("<R>\n{}{}</R>", "<a>".repeat(depth), "</a>".repeat(depth));
     let r = std::thread::Builder::new()
         .stack_size(2 << 20)
-        .spawn(move || xml::parse("deep.ssd", &doc).map(|_| ()).map_err(|e| e.to_string()))
+        .spawn(move || {
+            xml::parse("deep.ssd", &doc)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        })
         .unwrap()
         .join()
         .expect("the parser thread crashed");
     let e = r.unwrap_err();
-    assert!(e.contains("deep.ssd:2") && e.contains("nested more than 256"), "{e}");
+    assert!(
+        e.contains("deep.ssd:2") && e.contains("nested more than 256"),
+        "{e}"
+    );
 }
 
 #[test]

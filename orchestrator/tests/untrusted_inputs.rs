@@ -114,7 +114,10 @@ fn good_ssp(env: &Env) -> PathBuf {
     write_zip(
         &p,
         &[
-            ("SystemStructure.ssd", ssd_with_source("resources/ctest.fmu", "").as_bytes()),
+            (
+                "SystemStructure.ssd",
+                ssd_with_source("resources/ctest.fmu", "").as_bytes(),
+            ),
             ("resources/ctest.fmu", &fmu),
         ],
     );
@@ -127,7 +130,12 @@ fn ssp_run_unpacks_privately_and_leaves_nothing_in_tmpdir() {
     let ssp = good_ssp(&env);
     let out = env.path("r.csv");
     let o = env.run(
-        env.master().arg("run").arg(&ssp).arg("--quiet").arg("--output").arg(&out),
+        env.master()
+            .arg("run")
+            .arg(&ssp)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(&out),
         60,
     );
     expect(&o, 0, &[]);
@@ -158,7 +166,16 @@ fn sigint_sigterm_sighup_remove_the_unpack_dir_and_the_temporary_csv() {
             .master()
             .arg("run")
             .arg(&ssp)
-            .args(["--stop", "1e6", "--step", "0.001", "--record-every", "1000", "--quiet", "--output"])
+            .args([
+                "--stop",
+                "1e6",
+                "--step",
+                "0.001",
+                "--record-every",
+                "1000",
+                "--quiet",
+                "--output",
+            ])
             .arg(&out)
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -189,7 +206,10 @@ fn sigint_sigterm_sighup_remove_the_unpack_dir_and_the_temporary_csv() {
             if let Some(s) = child.try_wait().unwrap() {
                 break s;
             }
-            assert!(t1.elapsed() < Duration::from_secs(30), "SIG{sig} did not end the run");
+            assert!(
+                t1.elapsed() < Duration::from_secs(30),
+                "SIG{sig} did not end the run"
+            );
             std::thread::sleep(Duration::from_millis(20));
         };
         assert!(!status.success(), "SIG{sig}: {status:?}");
@@ -203,19 +223,38 @@ fn sigint_sigterm_sighup_remove_the_unpack_dir_and_the_temporary_csv() {
 fn ssp_fmu_outside_the_archive_is_refused_unless_allowed() {
     let env = Env::new();
     let abs = env.path("ctest.fmu");
-    for src in [abs.display().to_string(), "../ctest.fmu".to_string(), "../../ctest.fmu".into()] {
+    for src in [
+        abs.display().to_string(),
+        "../ctest.fmu".to_string(),
+        "../../ctest.fmu".into(),
+    ] {
         let p = env.path("escape.ssp");
-        write_zip(&p, &[("SystemStructure.ssd", ssd_with_source(&src, "").as_bytes())]);
+        write_zip(
+            &p,
+            &[("SystemStructure.ssd", ssd_with_source(&src, "").as_bytes())],
+        );
         let o = env.run(
-            env.master().arg("run").arg(&p).arg("--quiet").arg("--output").arg(env.path("e.csv")),
+            env.master()
+                .arg("run")
+                .arg(&p)
+                .arg("--quiet")
+                .arg("--output")
+                .arg(env.path("e.csv")),
             60,
         );
-        expect(&o, 2, &["escape.ssp", "component c1", "member of the archive"]);
+        expect(
+            &o,
+            2,
+            &["escape.ssp", "component c1", "member of the archive"],
+        );
     }
     let p = env.path("escape.ssp");
     write_zip(
         &p,
-        &[("SystemStructure.ssd", ssd_with_source(&abs.display().to_string(), "").as_bytes())],
+        &[(
+            "SystemStructure.ssd",
+            ssd_with_source(&abs.display().to_string(), "").as_bytes(),
+        )],
     );
     let o = env.run(
         env.master()
@@ -240,11 +279,19 @@ fn fmu_that_inflates_far_beyond_its_size_is_refused() {
     let bomb = env.path("ctest.fmu");
     write_zip(
         &bomb,
-        &[("modelDescription.xml", &md), ("resources/zeros.bin", &zeros)],
+        &[
+            ("modelDescription.xml", &md),
+            ("resources/zeros.bin", &zeros),
+        ],
     );
     let sys = env.chain_osp();
     let o = env.run(
-        env.master().arg("run").arg(&sys).arg("--quiet").arg("--output").arg(env.path("b.csv")),
+        env.master()
+            .arg("run")
+            .arg(&sys)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(env.path("b.csv")),
         120,
     );
     expect(&o, 2, &["ctest.fmu", "resources/zeros.bin", "inflates"]);
@@ -270,11 +317,19 @@ fn archive_with_too_many_members_is_refused() {
     for i in 0..5000 {
         members.push((format!("junk/{i}"), Vec::new()));
     }
-    let refs: Vec<(&str, &[u8])> = members.iter().map(|(n, d)| (n.as_str(), d.as_slice())).collect();
+    let refs: Vec<(&str, &[u8])> = members
+        .iter()
+        .map(|(n, d)| (n.as_str(), d.as_slice()))
+        .collect();
     let p = env.path("many.ssp");
     write_zip(&p, &refs);
     let o = env.run(
-        env.master().arg("run").arg(&p).arg("--quiet").arg("--output").arg(env.path("m.csv")),
+        env.master()
+            .arg("run")
+            .arg(&p)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(env.path("m.csv")),
         60,
     );
     expect(&o, 2, &["many.ssp", "5001 members"]);
@@ -292,7 +347,12 @@ fn deeply_nested_annotations_are_refused_not_a_stack_overflow() {
     let p = env.path("deep.ssd");
     std::fs::write(&p, ssd_with_source("ctest.fmu", &deep)).unwrap();
     let o = env.run(
-        env.master().arg("run").arg(&p).arg("--quiet").arg("--output").arg(env.path("d.csv")),
+        env.master()
+            .arg("run")
+            .arg(&p)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(env.path("d.csv")),
         60,
     );
     expect(&o, 2, &["deep.ssd", "nested more than 256"]);
@@ -315,7 +375,12 @@ fn deeply_nested_annotations_are_refused_not_a_stack_overflow() {
     let sys = env.chain_osp();
     // The repeated tags deflate about 1000:1: refused by the ratio limit by default ...
     let o = env.run(
-        env.master().arg("run").arg(&sys).arg("--quiet").arg("--output").arg(env.path("d.csv")),
+        env.master()
+            .arg("run")
+            .arg(&sys)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(env.path("d.csv")),
         60,
     );
     expect(&o, 2, &["ctest.fmu", "modelDescription.xml"]);
@@ -353,7 +418,14 @@ fn fifo_and_device_inputs_are_refused_without_blocking() {
         env.master()
             .arg("run")
             .arg(&sys)
-            .args(["--stop", "0.1", "--quiet", "--restart", "/dev/zero", "--output"])
+            .args([
+                "--stop",
+                "0.1",
+                "--quiet",
+                "--restart",
+                "/dev/zero",
+                "--output",
+            ])
             .arg(env.path("f.csv")),
         30,
     );
@@ -361,7 +433,12 @@ fn fifo_and_device_inputs_are_refused_without_blocking() {
     let fifo_ssd = env.path("sys.ssd");
     Command::new("mkfifo").arg(&fifo_ssd).status().unwrap();
     let o = env.run(
-        env.master().arg("run").arg(&fifo_ssd).arg("--quiet").arg("--output").arg(env.path("f.csv")),
+        env.master()
+            .arg("run")
+            .arg(&fifo_ssd)
+            .arg("--quiet")
+            .arg("--output")
+            .arg(env.path("f.csv")),
         30,
     );
     expect(&o, 2, &["sys.ssd", "not a regular file"]);
@@ -373,7 +450,14 @@ fn write_checkpoint(env: &Env, sys: &Path) -> PathBuf {
         env.master()
             .arg("run")
             .arg(sys)
-            .args(["--stop", "1", "--checkpoint-at", "0.5", "--quiet", "--checkpoint-file"])
+            .args([
+                "--stop",
+                "1",
+                "--checkpoint-at",
+                "0.5",
+                "--quiet",
+                "--checkpoint-file",
+            ])
             .arg(&ck)
             .arg("--output")
             .arg(env.path("full.csv")),
@@ -409,8 +493,18 @@ fn checkpoint_with_any_single_flipped_byte_is_refused() {
         b[i] ^= 0x20;
         std::fs::write(&bad, &b).unwrap();
         let o = restart(&env, &sys, &bad, "1");
-        assert_eq!(o.status.code(), Some(2), "byte {i} of {}: {}", good.len(), stderr(&o));
-        assert!(stderr(&o).contains("flipped.bin"), "byte {i}: {}", stderr(&o));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "byte {i} of {}: {}",
+            good.len(),
+            stderr(&o)
+        );
+        assert!(
+            stderr(&o).contains("flipped.bin"),
+            "byte {i}: {}",
+            stderr(&o)
+        );
     }
 }
 
@@ -453,12 +547,24 @@ fn checkpoint_step_count_is_checked_against_fmu_time_and_stop() {
     expect(&restart(&env, &sys, &same, "1"), 0, &[]);
     let huge = env.path("huge.bin");
     std::fs::write(&huge, with_step_count(&good, u64::MAX)).unwrap();
-    expect(&restart(&env, &sys, &huge, "1"), 2, &["huge.bin", "not a reachable"]);
+    expect(
+        &restart(&env, &sys, &huge, "1"),
+        2,
+        &["huge.bin", "not a reachable"],
+    );
     let off = env.path("off.bin");
     std::fs::write(&off, with_step_count(&good, 10)).unwrap();
-    expect(&restart(&env, &sys, &off, "1"), 2, &["off.bin", "instance c1", "t = 0.5"]);
+    expect(
+        &restart(&env, &sys, &off, "1"),
+        2,
+        &["off.bin", "instance c1", "t = 0.5"],
+    );
     // A checkpoint at 0.5 s for a run that stops at 0.2 s.
-    expect(&restart(&env, &sys, &ck, "0.2"), 2, &["ck.bin", "beyond the stop time"]);
+    expect(
+        &restart(&env, &sys, &ck, "0.2"),
+        2,
+        &["ck.bin", "beyond the stop time"],
+    );
 }
 
 #[test]
@@ -470,7 +576,14 @@ fn small_cli_refusals_are_exit_2() {
         env.master()
             .arg("run")
             .arg(&sys)
-            .args(["--stop", "0.1", "--quiet", "--set", "c1.u=1e400", "--output"])
+            .args([
+                "--stop",
+                "0.1",
+                "--quiet",
+                "--set",
+                "c1.u=1e400",
+                "--output",
+            ])
             .arg(env.path("s.csv")),
         30,
     );
@@ -479,7 +592,14 @@ fn small_cli_refusals_are_exit_2() {
         env.master()
             .arg("run")
             .arg(&sys)
-            .args(["--stop", "1", "--checkpoint-at", "5", "--quiet", "--checkpoint-file"])
+            .args([
+                "--stop",
+                "1",
+                "--checkpoint-at",
+                "5",
+                "--quiet",
+                "--checkpoint-file",
+            ])
             .arg(env.path("c.bin"))
             .arg("--output")
             .arg(env.path("s.csv")),
@@ -487,11 +607,19 @@ fn small_cli_refusals_are_exit_2() {
     );
     expect(&o, 2, &["--checkpoint-at 5"]);
     let o = env.run(
-        env.master().arg("run").arg(&sys).args(["--stop", "0.1", "--quiet", "--output"]).arg(&sys),
+        env.master()
+            .arg("run")
+            .arg(&sys)
+            .args(["--stop", "0.1", "--quiet", "--output"])
+            .arg(&sys),
         30,
     );
     expect(&o, 2, &["input of the run"]);
-    assert_eq!(std::fs::read(&sys).unwrap(), before, "the system file was overwritten");
+    assert_eq!(
+        std::fs::read(&sys).unwrap(),
+        before,
+        "the system file was overwritten"
+    );
     let o = env.run(
         env.master()
             .arg("run")
@@ -518,7 +646,11 @@ fn second_instance_of_an_only_once_fmu_is_refused() {
     common::build_ctest_fmu_with(env.dir.path(), "ctest.fmu", &md);
     let sys = env.chain_osp();
     let o = env.run(
-        env.master().arg("run").arg(&sys).args(["--stop", "0.1", "--quiet", "--output"]).arg(env.path("o.csv")),
+        env.master()
+            .arg("run")
+            .arg(&sys)
+            .args(["--stop", "0.1", "--quiet", "--output"])
+            .arg(env.path("o.csv")),
         30,
     );
     expect(&o, 2, &["c2", "canBeInstantiatedOnlyOncePerProcess", "c1"]);
@@ -528,7 +660,10 @@ fn sweep(env: &Env, sys: &Path, extra_top: &str, cases: &str) -> Output {
     let p = env.path("sw.toml");
     std::fs::write(
         &p,
-        format!("system = \"{}\"\nstop = 0.1\n{extra_top}\n{cases}", sys.display()),
+        format!(
+            "system = \"{}\"\nstop = 0.1\n{extra_top}\n{cases}",
+            sys.display()
+        ),
     )
     .unwrap();
     env.run(env.master().arg("sweep").arg(&p), 60)
@@ -538,11 +673,26 @@ fn sweep(env: &Env, sys: &Path, extra_top: &str, cases: &str) -> Output {
 fn sweep_outputs_stay_inside_the_output_dir_and_never_collide() {
     let env = Env::new();
     let sys = env.chain_osp();
-    let o = sweep(&env, &sys, "output_dir = \"../elsewhere\"", "[[case]]\nname = \"a\"\n");
+    let o = sweep(
+        &env,
+        &sys,
+        "output_dir = \"../elsewhere\"",
+        "[[case]]\nname = \"a\"\n",
+    );
     expect(&o, 2, &["sw.toml", "output_dir"]);
-    let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\noutput = \"/abs/x.csv\"\n");
+    let o = sweep(
+        &env,
+        &sys,
+        "",
+        "[[case]]\nname = \"a\"\noutput = \"/abs/x.csv\"\n",
+    );
     expect(&o, 2, &["case a", "relative path"]);
-    let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\noutput = \"../../x.csv\"\n");
+    let o = sweep(
+        &env,
+        &sys,
+        "",
+        "[[case]]\nname = \"a\"\noutput = \"../../x.csv\"\n",
+    );
     expect(&o, 2, &["case a", "relative path"]);
     let o = sweep(
         &env,
@@ -552,11 +702,23 @@ fn sweep_outputs_stay_inside_the_output_dir_and_never_collide() {
     );
     expect(&o, 2, &["cases a and b", "same.csv"]);
     // output_dir "." and a case output named after the sweep file: it would be overwritten.
-    let o = sweep(&env, &sys, "output_dir = \".\"", "[[case]]\nname = \"a\"\noutput = \"sw.toml\"\n");
+    let o = sweep(
+        &env,
+        &sys,
+        "output_dir = \".\"",
+        "[[case]]\nname = \"a\"\noutput = \"sw.toml\"\n",
+    );
     expect(&o, 2, &["case a", "input"]);
-    assert!(std::fs::read_to_string(env.path("sw.toml")).unwrap().contains("[[case]]"));
+    assert!(std::fs::read_to_string(env.path("sw.toml"))
+        .unwrap()
+        .contains("[[case]]"));
     // A harmless sweep still runs.
-    let o = sweep(&env, &sys, "", "[[case]]\nname = \"a\"\n[[case]]\nname = \"b\"\n");
+    let o = sweep(
+        &env,
+        &sys,
+        "",
+        "[[case]]\nname = \"a\"\n[[case]]\nname = \"b\"\n",
+    );
     expect(&o, 0, &[]);
 }
 
@@ -575,7 +737,10 @@ fn pack_replaces_a_planted_symlink_instead_of_writing_through_it() {
     );
     expect(&o, 0, &[]);
     assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
-    assert!(std::fs::symlink_metadata(&out).unwrap().file_type().is_file());
+    assert!(std::fs::symlink_metadata(&out)
+        .unwrap()
+        .file_type()
+        .is_file());
     let left: Vec<_> = std::fs::read_dir(env.dir.path())
         .unwrap()
         .filter_map(|e| e.ok())

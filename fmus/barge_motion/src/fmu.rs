@@ -232,7 +232,13 @@ impl BargeMotion {
 
     /// Read and check the parameters.
     pub fn read_config(values: &Values, resource_dir: Option<&Path>) -> Result<Config, ModelError> {
-        let lead_s = finite_in("lead", values.real(vr::LEAD), LIMITS.lead_s.0, LIMITS.lead_s.1, "s")?;
+        let lead_s = finite_in(
+            "lead",
+            values.real(vr::LEAD),
+            LIMITS.lead_s.0,
+            LIMITS.lead_s.1,
+            "s",
+        )?;
         let source = match values.integer(vr::SOURCE) {
             0 => {
                 let preset = values.integer(vr::PRESET);
@@ -240,9 +246,27 @@ impl BargeMotion {
                 let (sea, seed) = match preset {
                     0 => {
                         let sea = SeaState {
-                            hs_m: finite_in("hs", values.real(vr::HS), LIMITS.hs_m.0, LIMITS.hs_m.1, "m")?,
-                            tp_s: finite_in("tp", values.real(vr::TP), LIMITS.tp_s.0, LIMITS.tp_s.1, "s")?,
-                            gamma: finite_in("gamma", values.real(vr::GAMMA), LIMITS.gamma.0, LIMITS.gamma.1, "")?,
+                            hs_m: finite_in(
+                                "hs",
+                                values.real(vr::HS),
+                                LIMITS.hs_m.0,
+                                LIMITS.hs_m.1,
+                                "m",
+                            )?,
+                            tp_s: finite_in(
+                                "tp",
+                                values.real(vr::TP),
+                                LIMITS.tp_s.0,
+                                LIMITS.tp_s.1,
+                                "s",
+                            )?,
+                            gamma: finite_in(
+                                "gamma",
+                                values.real(vr::GAMMA),
+                                LIMITS.gamma.0,
+                                LIMITS.gamma.1,
+                                "",
+                            )?,
                         };
                         (sea, seed_param as i64 as u64)
                     }

@@ -92,10 +92,11 @@ impl RaoTable {
     pub fn from_csv(path: impl AsRef<Path>) -> Result<Self, RaoError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| RaoError::Io {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
+        let text =
+            fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| RaoError::Io {
+                file: file.clone(),
+                reason: e.to_string(),
+            })?;
         Self::from_csv_str(&text, &file)
     }
 
@@ -127,7 +128,10 @@ impl RaoTable {
                 ferr(
                     hline + 1,
                     // The header is not echoed: the file may be any file at all.
-                    format!("missing column '{n}' in the header ({} columns)", names.len()),
+                    format!(
+                        "missing column '{n}' in the header ({} columns)",
+                        names.len()
+                    ),
                 )
             })?;
         }

@@ -73,8 +73,7 @@ impl RaoTable {
             if p.iter().any(|x| !(x.abs() <= bound)) {
                 return Err(format!("RAO table: a phase beyond ±{bound} rad"));
             }
-            if p
-                .windows(2)
+            if p.windows(2)
                 .any(|w| !((w[1] - w[0]).abs() <= std::f64::consts::PI * (1.0 + 1e-12)))
             {
                 return Err("RAO table: phases not unwrapped (a step beyond ±π)".into());

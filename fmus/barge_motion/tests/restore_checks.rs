@@ -11,13 +11,20 @@ fn ctx() -> Ctx {
     Ctx::new(concat!(env!("CARGO_MANIFEST_DIR"), "/resources"))
 }
 
-fn alter_synthesis(f: impl FnOnce(&mut f64, &mut f64, &mut barge_motion::rao::RaoTable)) -> (fmi2Status, String) {
+fn alter_synthesis(
+    f: impl FnOnce(&mut f64, &mut f64, &mut barge_motion::rao::RaoTable),
+) -> (fmi2Status, String) {
     let (r, log) = deserialize_altered::<BargeMotion>(&ctx(), |s| {
         let Some(cfg) = s.model.config.as_mut() else {
             panic!("the fixture state has no configuration")
         };
         match &mut cfg.source {
-            Source::Synthesis { duration_s, dt_s, rao, .. } => f(duration_s, dt_s, rao),
+            Source::Synthesis {
+                duration_s,
+                dt_s,
+                rao,
+                ..
+            } => f(duration_s, dt_s, rao),
             Source::Replay { .. } => panic!("the fixture state is a replay"),
         }
     });
@@ -50,15 +57,28 @@ fn a_state_with_too_many_samples_is_refused() {
 #[test]
 fn a_state_with_a_broken_rao_table_is_refused() {
     for (what, f) in [
-        ("descending", Box::new(|t: &mut barge_motion::rao::RaoTable| t.omega_rad_s.reverse()) as Box<dyn Fn(&mut _)>),
-        ("nan amplitude", Box::new(|t: &mut barge_motion::rao::RaoTable| t.heave_amp[0] = f64::NAN)),
-        ("short column", Box::new(|t: &mut barge_motion::rao::RaoTable| {
-            t.pitch_phase.pop();
-        })),
-        ("huge omega", Box::new(|t: &mut barge_motion::rao::RaoTable| {
-            let n = t.omega_rad_s.len();
-            t.omega_rad_s[n - 1] = 1e200;
-        })),
+        (
+            "descending",
+            Box::new(|t: &mut barge_motion::rao::RaoTable| t.omega_rad_s.reverse())
+                as Box<dyn Fn(&mut _)>,
+        ),
+        (
+            "nan amplitude",
+            Box::new(|t: &mut barge_motion::rao::RaoTable| t.heave_amp[0] = f64::NAN),
+        ),
+        (
+            "short column",
+            Box::new(|t: &mut barge_motion::rao::RaoTable| {
+                t.pitch_phase.pop();
+            }),
+        ),
+        (
+            "huge omega",
+            Box::new(|t: &mut barge_motion::rao::RaoTable| {
+                let n = t.omega_rad_s.len();
+                t.omega_rad_s[n - 1] = 1e200;
+            }),
+        ),
     ] {
         let (r, log) = alter_synthesis(|_, _, rao| f(rao));
         assert_eq!(r, fmi2Error, "{what}: {log}");

@@ -10,14 +10,24 @@ use std::time::{Duration, Instant};
 fn fifo_and_dev_zero_are_refused_at_once() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("rao.fifo");
-    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
     let t0 = Instant::now();
     let e = RaoTable::from_csv(&fifo).unwrap_err().to_string();
-    assert!(e.contains("rao.fifo") && e.contains("not a regular file"), "{e}");
+    assert!(
+        e.contains("rao.fifo") && e.contains("not a regular file"),
+        "{e}"
+    );
     let e = ReplaySeries::from_csv(&fifo).unwrap_err().to_string();
     assert!(e.contains("not a regular file"), "{e}");
     let e = ReplaySeries::from_csv("/dev/zero").unwrap_err().to_string();
-    assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    assert!(
+        e.contains("/dev/zero") && e.contains("not a regular file"),
+        "{e}"
+    );
     assert!(t0.elapsed() < Duration::from_secs(5));
 }
 
@@ -27,8 +37,17 @@ fn a_file_that_is_not_a_table_is_not_echoed() {
     let p = dir.path().join("secret.txt");
     std::fs::write(&p, "api_key=SECRET-TOKEN-1234\nmore\n").unwrap();
     let e = RaoTable::from_csv(&p).unwrap_err().to_string();
-    assert!(e.contains("secret.txt") && e.contains("missing column"), "{e}");
-    assert!(!e.contains("SECRET-TOKEN"), "the first line was echoed: {e}");
+    assert!(
+        e.contains("secret.txt") && e.contains("missing column"),
+        "{e}"
+    );
+    assert!(
+        !e.contains("SECRET-TOKEN"),
+        "the first line was echoed: {e}"
+    );
     let e = ReplaySeries::from_csv(&p).unwrap_err().to_string();
-    assert!(!e.contains("SECRET-TOKEN"), "the first line was echoed: {e}");
+    assert!(
+        !e.contains("SECRET-TOKEN"),
+        "the first line was echoed: {e}"
+    );
 }

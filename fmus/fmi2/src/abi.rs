@@ -14,7 +14,8 @@
 use crate::describe::{described, type_name, Described};
 use crate::guard::{discard, error, from_model, guard, refuse, Fail, Res};
 use crate::instance::{
-    check_snapshot, deserialize_snapshot, serialize_snapshot, time_tolerance, Clock, FmuState, Instance, Snapshot,
+    check_snapshot, deserialize_snapshot, serialize_snapshot, time_tolerance, Clock, FmuState,
+    Instance, Snapshot,
 };
 use crate::log::{c_text, orphan, status_category, Logger};
 use crate::model::{InstantiateContext, Model, Values};

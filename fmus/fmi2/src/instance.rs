@@ -183,7 +183,10 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
 
 /// What every restored state must satisfy, whatever the model: a value store of the shape
 /// the description gives, finite times, and a clock that can advance.
-pub fn check_snapshot<M: Model>(s: &Snapshot<M>, md: &modeldesc::ModelDescription) -> Result<(), String> {
+pub fn check_snapshot<M: Model>(
+    s: &Snapshot<M>,
+    md: &modeldesc::ModelDescription,
+) -> Result<(), String> {
     let want = Values::from_description(md);
     let shape = |v: &Values| {
         [

@@ -242,10 +242,13 @@ impl<P: Predictor> Model for PredictorFmu<P> {
     }
 
     fn validate_restored(&mut self, _values: &Values) -> Result<(), ModelError> {
-        let bad = |m: String| ModelError::Error(format!("{}: restored state: {m}", P::MODEL_IDENTIFIER));
+        let bad =
+            |m: String| ModelError::Error(format!("{}: restored state: {m}", P::MODEL_IDENTIFIER));
         self.predictor.check_restored()?;
         let need = self.predictor.history_len();
-        if !self.history.is_consistent() || (self.history.capacity() != 1 && self.history.capacity() != need) {
+        if !self.history.is_consistent()
+            || (self.history.capacity() != 1 && self.history.capacity() != need)
+        {
             return Err(bad(format!(
                 "history of capacity {} holding {} samples, expected capacity {need}",
                 self.history.capacity(),

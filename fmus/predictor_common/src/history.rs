@@ -29,7 +29,9 @@ impl History {
     /// Capacity within the weights bounds and at most `capacity` samples held (a history
     /// restored from a serialised state is checked with this).
     pub fn is_consistent(&self) -> bool {
-        self.capacity >= 1 && self.capacity <= crate::weights::MAX_SIZE + 1 && self.buf.len() <= self.capacity
+        self.capacity >= 1
+            && self.capacity <= crate::weights::MAX_SIZE + 1
+            && self.buf.len() <= self.capacity
     }
     /// Number of samples held.
     pub fn len(&self) -> usize {

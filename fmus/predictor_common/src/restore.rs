@@ -29,7 +29,12 @@ impl NetCheck<'_> {
         let n = shape
             .iter()
             .try_fold(1usize, |a, &d| a.checked_mul(d))
-            .ok_or_else(|| format!("{}: restored state: tensor {name}: shape {shape:?} overflows", self.what))?;
+            .ok_or_else(|| {
+                format!(
+                    "{}: restored state: tensor {name}: shape {shape:?} overflows",
+                    self.what
+                )
+            })?;
         if data.len() != n || data.iter().any(|x| !x.is_finite()) {
             return Err(format!(
                 "{}: restored state: tensor {name}: expected {n} finite values (shape {shape:?}), found {}",

@@ -21,14 +21,33 @@ fn an_unchanged_state_is_accepted() {
 #[test]
 fn a_state_claiming_a_huge_network_is_refused_without_allocating() {
     for (what, f) in [
-        ("hidden 2^36", Box::new(|n: &mut predictor_lstm::net::LstmNet| n.hidden = 1 << 36) as Box<dyn Fn(&mut _)>),
-        ("window 2^40", Box::new(|n: &mut predictor_lstm::net::LstmNet| n.window = 1 << 40)),
-        ("hidden + 1", Box::new(|n: &mut predictor_lstm::net::LstmNet| n.hidden += 1)),
-        ("short w_hh", Box::new(|n: &mut predictor_lstm::net::LstmNet| {
-            n.w_hh.pop();
-        })),
-        ("dt_s inf", Box::new(|n: &mut predictor_lstm::net::LstmNet| n.dt_s = f64::INFINITY)),
-        ("nan weight", Box::new(|n: &mut predictor_lstm::net::LstmNet| n.fc3_b[0] = f32::NAN)),
+        (
+            "hidden 2^36",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| n.hidden = 1 << 36)
+                as Box<dyn Fn(&mut _)>,
+        ),
+        (
+            "window 2^40",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| n.window = 1 << 40),
+        ),
+        (
+            "hidden + 1",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| n.hidden += 1),
+        ),
+        (
+            "short w_hh",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| {
+                n.w_hh.pop();
+            }),
+        ),
+        (
+            "dt_s inf",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| n.dt_s = f64::INFINITY),
+        ),
+        (
+            "nan weight",
+            Box::new(|n: &mut predictor_lstm::net::LstmNet| n.fc3_b[0] = f32::NAN),
+        ),
     ] {
         let (r, log) = deserialize_altered::<LstmFmu>(&ctx(), |s| {
             f(Arc::make_mut(&mut s.model.predictor.net));

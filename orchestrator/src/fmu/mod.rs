@@ -328,7 +328,11 @@ impl FmuSlave {
             file: lib.source.clone(),
             instance: instance.into(),
         })?;
-        let only_once = if lib.md.co_simulation.can_be_instantiated_only_once_per_process {
+        let only_once = if lib
+            .md
+            .co_simulation
+            .can_be_instantiated_only_once_per_process
+        {
             Some(
                 once::OnlyOnce::acquire(&lib.md.guid, instance).map_err(|other| {
                     FmuError::Instantiate {

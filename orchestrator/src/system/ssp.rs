@@ -104,10 +104,9 @@ impl Files {
     }
     fn read(&self, src: &str) -> std::io::Result<String> {
         match self {
-            Files::Dir { dir, .. } => crate::input::read_text(
-                &resolve_source(dir, src),
-                crate::input::MAX_TEXT_BYTES,
-            ),
+            Files::Dir { dir, .. } => {
+                crate::input::read_text(&resolve_source(dir, src), crate::input::MAX_TEXT_BYTES)
+            }
             Files::Zip { members, .. } => match members.get(&member_name(src)) {
                 Some(b) => String::from_utf8(b.clone()).map_err(|e| {
                     std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string())
@@ -121,7 +120,14 @@ impl Files {
     }
     /// An archive's FMU must be one of its members unless the policy allows otherwise.
     fn confined(&self, src: &str) -> Result<(), String> {
-        let in_archive = matches!(self, Files::Zip { .. } | Files::Dir { archive: Some(_), .. });
+        let in_archive = matches!(
+            self,
+            Files::Zip { .. }
+                | Files::Dir {
+                    archive: Some(_),
+                    ..
+                }
+        );
         if !in_archive || crate::archive::policy().allow_external_fmus {
             return Ok(());
         }
@@ -382,9 +388,11 @@ pub fn apply_parameter_set(
     ssv: &Path,
 ) -> Result<Vec<(String, String, Loc)>, SystemError> {
     let file = ssv.display().to_string();
-    let text = crate::input::read_text(ssv, crate::input::MAX_TEXT_BYTES).map_err(|e| SystemError::Io {
-        file: file.clone(),
-        source: e,
+    let text = crate::input::read_text(ssv, crate::input::MAX_TEXT_BYTES).map_err(|e| {
+        SystemError::Io {
+            file: file.clone(),
+            source: e,
+        }
     })?;
     let mut components = sys.components.clone();
     let mut applied = Vec::new();
@@ -759,7 +767,10 @@ fn archive_err(file: &str, message: String) -> SystemError {
 }
 
 /// Open an archive for reading: a regular file only (a FIFO would block the open).
-fn open_archive(file: &str, path: &Path) -> Result<zip::ZipArchive<std::io::BufReader<fs::File>>, SystemError> {
+fn open_archive(
+    file: &str,
+    path: &Path,
+) -> Result<zip::ZipArchive<std::io::BufReader<fs::File>>, SystemError> {
     let io = |e: std::io::Error| SystemError::Io {
         file: file.to_string(),
         source: e,

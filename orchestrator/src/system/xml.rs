@@ -98,7 +98,10 @@ impl Lines<'_> {
             self.pos = 0;
             self.line = 1;
         }
-        self.line += self.text[self.pos..end].iter().filter(|&&b| b == b'\n').count();
+        self.line += self.text[self.pos..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
         self.pos = end;
         self.line
     }
@@ -193,7 +196,9 @@ pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
             file,
             text,
             offset,
-            format!("elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"),
+            format!(
+                "elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"
+            ),
         )
     };
     loop {
