@@ -83,6 +83,9 @@ pub struct CaseRecord {
     /// Size and SHA-256 of the output file as the case wrote it (ok cases).
     pub output_bytes: Option<u64>,
     pub output_sha256: Option<String>,
+    /// The slave that ended the case by asking to terminate (an ok case).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terminated_by_model: Option<crate::algorithm::Termination>,
 }
 
 /// One entry of `sweep-summary.json`.
@@ -93,6 +96,8 @@ struct SummaryEntry<'a> {
     ok: bool,
     input_error: bool,
     error: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    terminated_by_model: Option<&'a crate::algorithm::Termination>,
 }
 
 fn hex(d: &[u8]) -> String {
@@ -156,6 +161,7 @@ pub fn summary_bytes(dir: &Path, results: &[CaseResult]) -> Vec<u8> {
             ok: r.ok,
             input_error: r.input_error,
             error: r.error.as_deref(),
+            terminated_by_model: r.terminated_by_model.as_ref(),
         })
         .collect();
     summary_of(&entries)
@@ -252,6 +258,7 @@ pub fn write_record(
         wall_s: r.wall_s,
         output_bytes,
         output_sha256,
+        terminated_by_model: r.terminated_by_model.clone(),
     };
     let d = dir.join(RECORDS);
     std::fs::create_dir_all(&d).map_err(|e| io(&d, e))?;
@@ -365,6 +372,7 @@ pub fn gather(dir: &Path) -> Result<Gathered, GatherError> {
             ok: r.ok,
             input_error: r.input_error,
             error: r.error.as_deref(),
+            terminated_by_model: r.terminated_by_model.as_ref(),
         })
         .collect();
     AtomicFile::write_all(&path, &summary_of(&entries))?;

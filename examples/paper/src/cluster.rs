@@ -229,6 +229,7 @@ pub fn results_from_gathered(
                         .unwrap_or_else(|| "system not available".into()),
                 ),
                 wall_s: 0.0,
+                terminated_by_model: None,
                 series_t: Vec::new(),
                 series: BTreeMap::new(),
             });
@@ -254,13 +255,16 @@ pub fn results_from_gathered(
             }
         };
         let obs = replay(spec, &csv, h)?;
-        let wall_s = std::fs::read(
+        let record = std::fs::read(
             runs.join(orchestrator::gather::RECORDS)
                 .join(format!("{}.json", spec.name)),
         )
         .ok()
-        .and_then(|b| serde_json::from_slice::<orchestrator::gather::CaseRecord>(&b).ok())
-        .map_or(0.0, |r| r.wall_s);
+        .and_then(|b| serde_json::from_slice::<orchestrator::gather::CaseRecord>(&b).ok());
+        let wall_s = record.as_ref().map_or(0.0, |r| r.wall_s);
+        let terminated_by_model = record
+            .and_then(|r| r.terminated_by_model)
+            .map(|t| format!("{} at t = {} s", t.instance, t.time));
         let mut series = BTreeMap::new();
         for c in obs.kept_columns() {
             if let Some(v) = obs.column(&c) {
@@ -272,6 +276,7 @@ pub fn results_from_gathered(
             metrics: Some(obs.metrics()),
             error: None,
             wall_s,
+            terminated_by_model,
             series_t: obs.series_t.clone(),
             series,
         });
