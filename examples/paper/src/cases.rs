@@ -33,6 +33,8 @@ pub enum Variant {
     NoisyWiener,
     /// `predictor_lstm_stream.ssd`: as `Noisy` with the streaming LSTM predictor.
     NoisyLstmStream,
+    /// `predictor_kalman.ssd`: as `Noisy` with the Kalman predictor.
+    NoisyKalman,
     /// `prediction_lstm.ssd`: barge → LSTM predictor only (clean input, 0.1 s base step).
     PredLstm,
     /// `prediction_ar.ssd`: barge → AR predictor only.
@@ -43,7 +45,7 @@ pub enum Variant {
 
 impl Variant {
     /// All variants, in a fixed order.
-    pub const ALL: [Variant; 10] = [
+    pub const ALL: [Variant; 11] = [
         Variant::Oracle,
         Variant::NoiseFree,
         Variant::NoPredictionNoisy,
@@ -51,6 +53,7 @@ impl Variant {
         Variant::NoisyAr,
         Variant::NoisyWiener,
         Variant::NoisyLstmStream,
+        Variant::NoisyKalman,
         Variant::PredLstm,
         Variant::PredAr,
         Variant::PredWiener,
@@ -65,6 +68,7 @@ impl Variant {
             Variant::NoisyAr => "predictor_ar.ssd",
             Variant::NoisyWiener => "predictor_wiener.ssd",
             Variant::NoisyLstmStream => "predictor_lstm_stream.ssd",
+            Variant::NoisyKalman => "predictor_kalman.ssd",
             Variant::PredLstm => "prediction_lstm.ssd",
             Variant::PredAr => "prediction_ar.ssd",
             Variant::PredWiener => "prediction_wiener.ssd",
@@ -80,6 +84,7 @@ impl Variant {
             Variant::NoisyAr => "ar_noisy",
             Variant::NoisyWiener => "wiener_noisy",
             Variant::NoisyLstmStream => "lstm_stream_noisy",
+            Variant::NoisyKalman => "kalman_noisy",
             Variant::PredLstm => "pred_lstm",
             Variant::PredAr => "pred_ar",
             Variant::PredWiener => "pred_wiener",
@@ -98,6 +103,7 @@ impl Variant {
                 | Variant::NoisyAr
                 | Variant::NoisyWiener
                 | Variant::NoisyLstmStream
+                | Variant::NoisyKalman
         )
     }
     /// A prediction-only system (no cylinders, slings or wreck)?
@@ -114,6 +120,7 @@ impl Variant {
             Variant::NoisyAr | Variant::PredAr => Some("AR"),
             Variant::NoisyWiener | Variant::PredWiener => Some("Wiener"),
             Variant::NoisyLstmStream => Some("LSTM (streaming)"),
+            Variant::NoisyKalman => Some("Kalman"),
             Variant::Oracle | Variant::NoPredictionNoisy => None,
         }
     }
@@ -320,7 +327,7 @@ pub fn beyond_cases(plan: &Plan, var: Variant, horizon_s: f64) -> Vec<CaseSpec> 
             .set("sensor.noise_pitch", SENSOR_NOISE.1 * k)
             .at(k);
             if var.has_predictor() {
-                c = c.set("predictor.horizon", horizon_s);
+                c = estimator_chain(c).set("predictor.horizon", horizon_s);
             }
             c
         })
@@ -337,6 +344,16 @@ pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f6
         .filter(|(_, s)| s.is_finite())
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(r, _)| (r.spec.variant, r.spec.x.unwrap_or(0.0)))
+}
+
+/// A case whose predictor reads the sensor's Kalman estimator (`sensor.estimator` = 1): the
+/// estimator's output is a motion estimate, neither noisy samples nor the Eq. 21 low-pass, so
+/// the predictor's chain is declared clean (the contract has no term for an estimator's
+/// residual error; what it leaves shows in the case's result).
+fn estimator_chain(c: CaseSpec) -> CaseSpec {
+    c.set("predictor.noise_heave", 0.0)
+        .set("predictor.noise_pitch", 0.0)
+        .set("predictor.input_filter", 0)
 }
 
 fn fmt_x(x: f64) -> String {
@@ -424,6 +441,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
         (Variant::NoisyAr, "AR"),
         (Variant::NoisyWiener, "Wiener"),
         (Variant::NoisyLstmStream, "streaming LSTM"),
+        (Variant::NoisyKalman, "Kalman"),
     ] {
         v.push(
             CaseSpec::new(
@@ -456,11 +474,18 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
         );
     }
     // Fig. 15 prediction-time sweep, every predictor; and the estimators
-    for var in [Variant::Noisy, Variant::NoisyAr, Variant::NoisyWiener] {
-        let hs = if var == Variant::Noisy {
-            &plan.horizons_s
-        } else {
-            &plan.swap_horizons_s
+    for var in [
+        Variant::Noisy,
+        Variant::NoisyAr,
+        Variant::NoisyWiener,
+        Variant::NoisyKalman,
+    ] {
+        // The noise-aware predictors undo the Eq. 21 lag themselves: they predict the true
+        // motion, so their loop optimum lies near the oracle's best lead.
+        let hs = match var {
+            Variant::Noisy => &plan.horizons_s,
+            Variant::NoisyWiener | Variant::NoisyKalman => &plan.kalman_horizons_s,
+            _ => &plan.swap_horizons_s,
         };
         for &h in hs {
             v.push(
@@ -499,7 +524,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             };
             for &h in hs {
                 v.push(
-                    CaseSpec::new(
+                    estimator_chain(CaseSpec::new(
                         format!("estimator{e}_{}_{}", var.key(), fmt_x(h)),
                         "estimator",
                         format!("{} {h} s, estimator {e}", var.key()),
@@ -507,7 +532,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
                         Mode::Sahc,
                         d,
                         false,
-                    )
+                    ))
                     .set("sensor.estimator", e)
                     .set("predictor.horizon", h)
                     .at(h),

@@ -759,7 +759,7 @@ pub fn write_all(
             .iter()
             .any(|(k, v)| k == "sensor.estimator" && v == "1")
     }
-    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 7] = [
+    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 8] = [
         (
             "LSTM, Eq. 21 filter",
             "horizon_sweep",
@@ -782,6 +782,12 @@ pub fn write_all(
             "LSTM (streaming), Eq. 21 filter",
             "horizon_sweep",
             Some(Variant::NoisyLstmStream),
+            |_| true,
+        ),
+        (
+            "Kalman, Eq. 21 filter",
+            "horizon_sweep",
+            Some(Variant::NoisyKalman),
             |_| true,
         ),
         (

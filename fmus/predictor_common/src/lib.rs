@@ -27,6 +27,7 @@
 
 pub mod contract;
 pub mod history;
+pub mod shaping;
 pub mod testing;
 pub mod weights;
 

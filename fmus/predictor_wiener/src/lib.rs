@@ -28,7 +28,12 @@ use barge_motion::rao::RaoTable;
 use barge_motion::sea::{Jonswap, SeaState};
 use fmi2_export::{InstantiateContext, ModelError};
 use nalgebra::{DMatrix, DVector};
-use predictor_common::{Config, ParamSpec, Predictor, PredictorFmu};
+use predictor_common::shaping::Notch;
+use predictor_common::{Config, InputChain, ParamSpec, Predictor, PredictorFmu};
+
+pub mod chain;
+pub mod estimate;
+pub use chain::ChainModel;
 use serde::{Deserialize, Serialize};
 
 /// Frequency step of the covariance quadrature [rad/s].
@@ -83,6 +88,62 @@ impl ResponseSpectrum {
             .sum()
     }
 
+    /// A response spectrum given directly (e.g. estimated from data): frequencies [rad/s]
+    /// and, per frequency, the quadrature weight × S_hh, S_hp (complex, as (re, im)) and S_pp,
+    /// in the convention C_ab(τ) = Σ Re(S_ab e^{−iωτ}).
+    pub fn from_products(omega: Vec<f64>, prod: [Vec<(f64, f64)>; 3]) -> Self {
+        ResponseSpectrum { omega, prod }
+    }
+
+    /// The quadrature frequencies [rad/s].
+    pub fn omega(&self) -> &[f64] {
+        &self.omega
+    }
+
+    /// Quadrature weight × S_ab at frequency index `k`, as (re, im), for a, b ∈ {0, 1}.
+    pub fn product(&self, a: usize, b: usize, k: usize) -> (f64, f64) {
+        let (q, conj) = match (a, b) {
+            (0, 0) => (0, false),
+            (1, 1) => (2, false),
+            (0, 1) => (1, false),
+            _ => (1, true),
+        };
+        let (x, y) = self.prod[q].get(k).copied().unwrap_or((0.0, 0.0));
+        if conj {
+            (x, -y)
+        } else {
+            (x, y)
+        }
+    }
+
+    /// As [`Self::cov_grid`], with the products multiplied by the complex `weight` per
+    /// frequency, as (re, im): Σ Re(S_ab·W e^{−iωτ}) (W = |G|² for two filtered channels,
+    /// conj(G) for a clean target against a filtered input).
+    pub fn cov_grid_weighted(
+        &self,
+        a: usize,
+        b: usize,
+        tau0: f64,
+        dt: f64,
+        count: usize,
+        weight: &[(f64, f64)],
+    ) -> Vec<f64> {
+        let mut out = vec![0.0; count];
+        for (k, (w, g)) in self.omega.iter().zip(weight).enumerate() {
+            let (x0, y0) = self.product(a, b, k);
+            let (x, y) = (x0 * g.0 - y0 * g.1, x0 * g.1 + y0 * g.0);
+            let (mut s, mut c) = (w * tau0).sin_cos();
+            let (ds, dc) = (w * dt).sin_cos();
+            for o in out.iter_mut() {
+                *o += x * c + y * s;
+                let c2 = c * dc - s * ds;
+                s = s * dc + c * ds;
+                c = c2;
+            }
+        }
+        out
+    }
+
     /// `[C_ab(tau0 + k·dt) for k in 0..count]`, by rotating e^{−iω(τ0 + kΔ)} per frequency
     /// (same sum as [`Self::cov`], O(count) multiplications per frequency instead of sin/cos).
     pub fn cov_grid(&self, a: usize, b: usize, tau0: f64, dt: f64, count: usize) -> Vec<f64> {
@@ -122,7 +183,7 @@ pub struct WienerWeights {
 }
 
 /// Solve the normal equations for a window of `n` samples at `dt_s`, predicting `horizon_s`
-/// ahead. `joint = false` uses each channel's own history only.
+/// ahead, on clean inputs. `joint = false` uses each channel's own history only.
 pub fn wiener_weights(
     rs: &ResponseSpectrum,
     n: usize,
@@ -130,18 +191,56 @@ pub fn wiener_weights(
     horizon_s: f64,
     joint: bool,
 ) -> Option<WienerWeights> {
+    wiener_weights_chain(rs, &InputChain::CLEAN, n, dt_s, horizon_s, joint)
+}
+
+/// The noise-aware predictor: as [`wiener_weights`], for inputs that passed `chain`
+/// (measurement noise, and the Eq. 21 low-pass when `chain.eq21`), predicting the clean motion.
+/// With u_a = f ∗ (x_a + n_a) (f the filter's taps, [`chain::ChainModel`]):
+///
+///   C_{u_a u_b}(m) = Σ Re(S_ab |G|² e^{−iωmΔ}) + δ_ab σ_a² Σ_j f_j f_{j+|m|},
+///   E[x_y(t+h) u_a(t)] = Σ Re(S_ya conj(G) e^{−iωh}),   G(ω) = Σ_j f_j e^{iωjΔ}.
+pub fn wiener_weights_chain(
+    rs: &ResponseSpectrum,
+    chain: &InputChain,
+    n: usize,
+    dt_s: f64,
+    horizon_s: f64,
+    joint: bool,
+) -> Option<WienerWeights> {
     let n = n.max(1);
+    let cm = ChainModel::new(chain, dt_s);
+    let g = cm.transfer(rs.omega(), dt_s);
+    let g2: Vec<(f64, f64)> = g.iter().map(|(x, y)| (x * x + y * y, 0.0)).collect();
+    let g_conj: Vec<(f64, f64)> = g.iter().map(|(x, y)| (*x, -*y)).collect();
     let sd = [rs.cov(0, 0, 0.0).sqrt(), rs.cov(1, 1, 0.0).sqrt()];
-    // Covariances of the scaled channels at lags k·dt, k = −(n−1)..(n−1).
+    // Input covariances at lags k·dt, k = −(n−1)..(n−1), unscaled first.
     let mut lag = [
         [vec![0.0; 2 * n - 1], vec![0.0; 2 * n - 1]],
         [vec![0.0; 2 * n - 1], vec![0.0; 2 * n - 1]],
     ];
     for a in 0..2 {
         for b in 0..2 {
-            let c = rs.cov_grid(a, b, -((n - 1) as f64) * dt_s, dt_s, 2 * n - 1);
+            let c = rs.cov_grid_weighted(a, b, -((n - 1) as f64) * dt_s, dt_s, 2 * n - 1, &g2);
             for (k, v) in c.into_iter().enumerate() {
-                lag[a][b][k] = v / (sd[a] * sd[b]);
+                let m = (k as isize - (n as isize - 1)).unsigned_abs();
+                let noise = if a == b {
+                    chain.noise_std[a].powi(2) * cm.noise_autocov(m)
+                } else {
+                    0.0
+                };
+                lag[a][b][k] = v + noise;
+            }
+        }
+    }
+    let sd_in = [lag[0][0][n - 1].sqrt(), lag[1][1][n - 1].sqrt()];
+    if !(sd_in[0] > 0.0 && sd_in[1] > 0.0 && sd[0] > 0.0 && sd[1] > 0.0) {
+        return None;
+    }
+    for a in 0..2 {
+        for b in 0..2 {
+            for v in lag[a][b].iter_mut() {
+                *v /= sd_in[a] * sd_in[b];
             }
         }
     }
@@ -154,29 +253,29 @@ pub fn wiener_weights(
         let idx = |ai: usize, i: usize| i * used.len() + ai;
         let mut r = DVector::<f64>::zeros(m);
         for (ai, &a) in used.iter().enumerate() {
-            // E[y(t+h) a(t − iΔ)] = C_ya(h + iΔ).
-            let c = rs.cov_grid(y, a, horizon_s, dt_s, n);
+            // E[y(t+h) u_a(t − iΔ)] = C_yu_a(h + iΔ).
+            let c = rs.cov_grid_weighted(y, a, horizon_s, dt_s, n, &g_conj);
             for (i, v) in c.into_iter().enumerate() {
-                r[idx(ai, i)] = v / (sd[y] * sd[a]);
+                r[idx(ai, i)] = v / (sd[y] * sd_in[a]);
             }
         }
         if !joint || joint_factor.is_none() {
-            let mut g = DMatrix::<f64>::zeros(m, m);
+            let mut gm = DMatrix::<f64>::zeros(m, m);
             for (ai, &a) in used.iter().enumerate() {
                 for i in 0..n {
                     for (bi, &b) in used.iter().enumerate() {
                         for j in 0..n {
                             // E[a(t − iΔ) b(t − jΔ)] = C_ab((j − i)Δ).
                             let k = (j as isize - i as isize + (n as isize - 1)) as usize;
-                            g[(idx(ai, i), idx(bi, j))] = lag[a][b][k];
+                            gm[(idx(ai, i), idx(bi, j))] = lag[a][b][k];
                         }
                     }
                 }
             }
             for d in 0..m {
-                g[(d, d)] *= 1.0 + LOADING;
+                gm[(d, d)] *= 1.0 + LOADING;
             }
-            joint_factor = Some(g.cholesky()?);
+            joint_factor = Some(gm.cholesky()?);
         }
         let wv = joint_factor.as_ref()?.solve(&r);
         // E[(y − wᵀu)²] on the unloaded covariances: 1 − wᵀr − λ·Σw² (the scaled diagonal is 1).
@@ -186,7 +285,7 @@ pub fn wiener_weights(
                 .sqrt();
         for (ai, &a) in used.iter().enumerate() {
             for i in 0..n {
-                out_w[y][2 * i + a] = wv[idx(ai, i)] * sd[y] / sd[a];
+                out_w[y][2 * i + a] = wv[idx(ai, i)] * sd[y] / sd_in[a];
             }
         }
     }
@@ -211,20 +310,64 @@ impl WienerWeights {
     }
 }
 
-/// The FMU's predictor: weights computed at `exit_initialization` from the parameters.
+/// Where the predictor's motion spectrum comes from (parameter `spectrum`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+pub enum SpectrumSource {
+    /// JONSWAP(`hs`, `tp`, `gamma`) × the barge RAOs, fixed at initialization.
+    #[default]
+    Preset,
+    /// Estimated from the predictor's own input ([`estimate::estimate_spectrum`]) over the last
+    /// `estimate_length`, refitted every `refit_period`.
+    Estimated,
+}
+
+/// The FMU's predictor: weights computed at `exit_initialization` from the parameters (preset
+/// spectrum), or from the input itself once `estimate_length` of it is held (estimated).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
 pub struct Wiener {
     pub weights: Option<WienerWeights>,
     n: usize,
+    source: SpectrumSource,
+    chain: InputChain,
+    dt_s: f64,
+    horizon_s: f64,
+    /// Samples used by the spectrum estimate.
+    est_len: usize,
+    /// Samples between refits.
+    refit_every: usize,
+    /// Samples since the last fit.
+    since_fit: usize,
+    /// Loop-aware shaping of the output (`notch_omega` > 0).
+    notch: Option<Notch>,
 }
 
 /// Default window [s].
 pub const DEFAULT_WINDOW_S: f64 = 30.0;
+/// Default length of input the spectrum is estimated from [s] (15 min).
+pub const DEFAULT_ESTIMATE_LENGTH_S: f64 = 900.0;
+/// Default interval between refits of the estimated spectrum [s].
+pub const DEFAULT_REFIT_PERIOD_S: f64 = 120.0;
+
+impl Wiener {
+    fn fit(&mut self, rs: &ResponseSpectrum) -> Result<(), ModelError> {
+        let w = wiener_weights_chain(rs, &self.chain, self.n, self.dt_s, self.horizon_s, true)
+            .ok_or_else(|| {
+                ModelError::Error(format!(
+                    "predictor_wiener: normal equations not positive definite ({} input, window {} samples)",
+                    self.chain.tag(),
+                    self.n
+                ))
+            })?;
+        self.weights = Some(w);
+        self.since_fit = 0;
+        Ok(())
+    }
+}
 
 impl Predictor for Wiener {
     const MODEL_IDENTIFIER: &'static str = "predictor_wiener";
     const DESCRIPTION: &'static str =
-        "Barge heave/pitch predictor: optimal finite-window linear (Wiener) predictor from JONSWAP x |RAO|^2, heave and pitch jointly";
+        "Barge heave/pitch predictor: optimal finite-window linear (Wiener) predictor for the declared input chain (noise, Eq. 21), spectrum from JONSWAP x RAOs or estimated from the input";
 
     fn extra_parameters() -> Vec<ParamSpec> {
         vec![
@@ -234,7 +377,7 @@ impl Predictor for Wiener {
                 start: 3.0,
                 min: 0.01,
                 max: 20.0,
-                description: "Significant wave height of the assumed JONSWAP sea",
+                description: "Significant wave height of the assumed JONSWAP sea (spectrum = 0)",
             },
             ParamSpec {
                 name: "tp",
@@ -242,7 +385,7 @@ impl Predictor for Wiener {
                 start: 12.0,
                 min: 3.0,
                 max: 30.0,
-                description: "Peak period of the assumed JONSWAP sea",
+                description: "Peak period of the assumed JONSWAP sea (spectrum = 0)",
             },
             ParamSpec {
                 name: "gamma",
@@ -250,7 +393,7 @@ impl Predictor for Wiener {
                 start: 3.3,
                 min: 1.0,
                 max: 10.0,
-                description: "Peak enhancement factor of the assumed JONSWAP sea",
+                description: "Peak enhancement factor of the assumed JONSWAP sea (spectrum = 0)",
             },
             ParamSpec {
                 name: "window",
@@ -260,6 +403,46 @@ impl Predictor for Wiener {
                 max: 120.0,
                 description: "Length of the history window the predictor uses",
             },
+            ParamSpec {
+                name: "spectrum",
+                unit: "",
+                start: 0.0,
+                min: 0.0,
+                max: 1.0,
+                description: "0: JONSWAP(hs, tp, gamma) x RAOs; 1: estimated from the input (Welch over estimate_length, refitted every refit_period; not ready before)",
+            },
+            ParamSpec {
+                name: "estimate_length",
+                unit: "s",
+                start: DEFAULT_ESTIMATE_LENGTH_S,
+                min: 60.0,
+                max: 3600.0,
+                description: "Input length the estimated spectrum uses (spectrum = 1)",
+            },
+            ParamSpec {
+                name: "refit_period",
+                unit: "s",
+                start: DEFAULT_REFIT_PERIOD_S,
+                min: 1.0,
+                max: 3600.0,
+                description: "Interval between refits of the estimated spectrum (spectrum = 1)",
+            },
+            ParamSpec {
+                name: "notch_omega",
+                unit: "rad/s",
+                start: 0.0,
+                min: 0.0,
+                max: 10.0,
+                description: "Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)",
+            },
+            ParamSpec {
+                name: "notch_q",
+                unit: "",
+                start: 3.0,
+                min: 0.1,
+                max: 100.0,
+                description: "Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)",
+            },
         ]
     }
 
@@ -268,8 +451,15 @@ impl Predictor for Wiener {
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let [hs_m, tp_s, gamma, window_s] =
-            [cfg.extra[0], cfg.extra[1], cfg.extra[2], cfg.extra[3]];
+        let [hs_m, tp_s, gamma, window_s, spectrum, est_s, refit_s] = [
+            cfg.extra[0],
+            cfg.extra[1],
+            cfg.extra[2],
+            cfg.extra[3],
+            cfg.extra[4],
+            cfg.extra[5],
+            cfg.extra[6],
+        ];
         let n = ((window_s / cfg.sample_period_s).round() as usize).max(1);
         if n > 2000 {
             return Err(ModelError::Error(format!(
@@ -277,28 +467,67 @@ impl Predictor for Wiener {
                 cfg.sample_period_s
             )));
         }
-        let rs = ResponseSpectrum::new(
-            &SeaState { hs_m, tp_s, gamma },
-            &RaoTable::embedded_default(),
-        );
-        let w = wiener_weights(&rs, n, cfg.sample_period_s, cfg.horizon_s, true).ok_or_else(|| {
-            ModelError::Error(format!("predictor_wiener: normal equations not positive definite (hs {hs_m}, tp {tp_s}, gamma {gamma}, window {window_s})"))
-        })?;
+        self.source = match spectrum {
+            x if x == 0.0 => SpectrumSource::Preset,
+            x if x == 1.0 => SpectrumSource::Estimated,
+            x => {
+                return Err(ModelError::Error(format!(
+                    "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
+                )))
+            }
+        };
         self.n = n;
-        self.weights = Some(w);
-        Ok(())
+        self.chain = cfg.chain;
+        self.dt_s = cfg.sample_period_s;
+        self.horizon_s = cfg.horizon_s;
+        self.est_len = ((est_s / cfg.sample_period_s).round() as usize).max(n);
+        self.refit_every = ((refit_s / cfg.sample_period_s).round() as usize).max(1);
+        self.weights = None;
+        self.notch = Notch::new(cfg.extra[7], cfg.extra[8], cfg.sample_period_s);
+        match self.source {
+            SpectrumSource::Preset => {
+                let rs = ResponseSpectrum::new(
+                    &SeaState { hs_m, tp_s, gamma },
+                    &RaoTable::embedded_default(),
+                );
+                self.fit(&rs)
+            }
+            SpectrumSource::Estimated => Ok(()),
+        }
     }
 
     fn history_len(&self) -> usize {
-        self.n.max(1)
+        match self.source {
+            SpectrumSource::Preset => self.n.max(1),
+            SpectrumSource::Estimated => self.est_len.max(self.n).max(1),
+        }
+    }
+
+    fn on_sample(&mut self, _sample: [f64; 2]) {
+        self.since_fit = self.since_fit.saturating_add(1);
     }
 
     fn predict(&mut self, window: &[[f64; 2]], _horizon_s: f64) -> Result<[f64; 2], ModelError> {
+        if self.source == SpectrumSource::Estimated
+            && (self.weights.is_none() || self.since_fit >= self.refit_every)
+        {
+            let rs = estimate::estimate_spectrum(window, self.dt_s, &self.chain).ok_or_else(|| {
+                ModelError::Error(format!(
+                    "predictor_wiener: spectrum estimate needs at least 256 samples, has {}",
+                    window.len()
+                ))
+            })?;
+            self.fit(&rs)?;
+        }
         let w = self
             .weights
             .as_ref()
             .ok_or_else(|| ModelError::Error("predictor_wiener: not configured".into()))?;
-        Ok(w.apply(window))
+        let y = w.apply(window);
+        Ok(match self.notch.as_mut() {
+            Some(n) => n.apply(y),
+            None => y,
+        })
     }
 }
 

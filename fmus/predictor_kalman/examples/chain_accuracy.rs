@@ -1,0 +1,116 @@
+//! Accuracy of the noise-aware predictors on every input chain, as a ratio to the noise-aware
+//! optimum (the 30 s finite-window linear predictor for that chain, from the true spectrum).
+//!
+//! `cargo run --release -p predictor_kalman --example chain_accuracy [-- --quick]`
+//!
+//! Seas: the test sea (Hs 3 m, Tp 12 s) with a seed no predictor was fitted on, Hs 2 m / Tp 10 s
+//! (off the Fig. 4 grid) and Hs 4 m / Tp 14 s. Records of 2000 s at 0.1 s; chains: clean, raw
+//! noisy samples and noisy + Eq. 21, noise 0.2 × the record's std per sample. Scored on
+//! t = 900 … 1950 s (the estimated-spectrum variants hold 900 s of input before they are ready),
+//! nRMSE = RMSE / STD of the clean signal, heave and pitch. The predictors run through their
+//! FMU code (`PredictorFmu::sample`), one instance per horizon.
+
+use barge_motion::rao::RaoTable;
+use barge_motion::sea::SeaState;
+use barge_motion::synth::generate;
+use predictor_common::testing::{chain_settings, instantiate};
+use predictor_common::{vr, InputChain, Persistence, Predictor};
+use predictor_kalman::Kalman;
+use predictor_wiener::{chain::apply_chain, Wiener};
+use std::time::Instant;
+
+const DT: f64 = 0.1;
+const HORIZONS: [f64; 6] = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0];
+const FIRST: usize = 9000;
+
+fn run<P: Predictor>(
+    extra: &[(u32, f64)],
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h: f64,
+) -> ([f64; 2], f64) {
+    let mut e = extra.to_vec();
+    e.extend(chain_settings(chain));
+    let (mut m, _) = instantiate::<P>(None, h, &e).expect("instantiate");
+    let k = (h / DT).round() as usize;
+    let (mut se, mut n) = ([0.0; 2], 0.0);
+    let t0 = Instant::now();
+    for (t, u) in inputs.iter().enumerate() {
+        let (p, _) = m.sample(*u).expect("sample");
+        if t >= FIRST && t + k < truth.len() && t + 50 < truth.len() {
+            for a in 0..2 {
+                se[a] += (p[a] - truth[t + k][a]).powi(2);
+            }
+            n += 1.0;
+        }
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / inputs.len() as f64;
+    let sd = [0, 1].map(|a| {
+        let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
+        let mu = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    });
+    ([0, 1].map(|a| (se[a] / n).sqrt() / sd[a]), us)
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let rao = RaoTable::embedded_default();
+    let seas: &[(f64, f64, u64, &str)] = if quick {
+        &[(3.0, 12.0, 4242, "Hs 3 Tp 12 (test sea, new seed)")]
+    } else {
+        &[
+            (3.0, 12.0, 4242, "Hs 3 Tp 12 (test sea, new seed)"),
+            (2.0, 10.0, 4343, "Hs 2 Tp 10 (off the Fig. 4 grid)"),
+            (4.0, 14.0, 4444, "Hs 4 Tp 14 (between grid states)"),
+        ]
+    };
+    let horizons: &[f64] = if quick { &[0.5, 3.0] } else { &HORIZONS };
+    let w = vr::FIRST_EXTRA;
+    for &(hs, tp, seed, label) in seas {
+        let sea = SeaState { hs_m: hs, tp_s: tp, gamma: 3.3 };
+        let s = generate(&sea, &rao, seed, 2000.0, DT);
+        let truth: Vec<[f64; 2]> = s.heave_m.iter().zip(&s.pitch_rad).map(|(a, b)| [*a, *b]).collect();
+        let sd = [0, 1].map(|a| {
+            let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        });
+        let noise = [0.2 * sd[0], 0.2 * sd[1]];
+        let chains = [
+            ("clean", InputChain::CLEAN),
+            ("noisy", InputChain { noise_std: noise, eq21: false, omega_n: 0.8 }),
+            ("noisy_eq21", InputChain { noise_std: noise, eq21: true, omega_n: 0.8 }),
+        ];
+        println!("\n## {label}: noise {:.4} m / {:.5} rad\n", noise[0], noise[1]);
+        println!("| chain | predictor | {} | µs/sample |", horizons.iter().map(|h| format!("{h} s")).collect::<Vec<_>>().join(" | "));
+        println!("|---|---|{}---|", "---|".repeat(horizons.len()));
+        for (name, chain) in chains {
+            let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, DT, seed + 7);
+            let preset_w = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
+            let est_w = [(w + 4, 1.0)];
+            let preset_k = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
+            let est_k = [(w + 3, 1.0)];
+            let mut rows: Vec<(String, Vec<[f64; 2]>, f64)> = vec![];
+            let mut add = |label: &str, f: &dyn Fn(f64) -> ([f64; 2], f64)| {
+                let r: Vec<([f64; 2], f64)> = horizons.iter().map(|h| f(*h)).collect();
+                let us = r.iter().map(|x| x.1).sum::<f64>() / r.len() as f64;
+                rows.push((label.to_string(), r.into_iter().map(|x| x.0).collect(), us));
+            };
+            add("optimum (Wiener, true spectrum)", &|h| run::<Wiener>(&preset_w, &chain, &inputs, &truth, h));
+            add("Wiener, estimated spectrum", &|h| run::<Wiener>(&est_w, &chain, &inputs, &truth, h));
+            add("Kalman, true spectrum", &|h| run::<Kalman>(&preset_k, &chain, &inputs, &truth, h));
+            add("Kalman, estimated spectrum", &|h| run::<Kalman>(&est_k, &chain, &inputs, &truth, h));
+            add("persistence", &|h| run::<Persistence>(&[], &InputChain::CLEAN, &inputs, &truth, h));
+            let opt = rows[0].1.clone();
+            for (label, r, us) in &rows {
+                let cells: Vec<String> = r
+                    .iter()
+                    .zip(&opt)
+                    .map(|(x, o)| format!("{:.3} / {:.3} ({:.2}× / {:.2}×)", x[0], x[1], x[0] / o[0], x[1] / o[1]))
+                    .collect();
+                println!("| {name} | {label} | {} | {us:.1} |", cells.join(" | "));
+            }
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! The noise-aware Wiener predictor on noisy input (the sensor's own noise and Eq. 21 code):
+//! its empirical error matches its theoretical error (so the covariances of the chain are
+//! right), it beats persistence, and the clean-input weights it replaces do far worse.
+
+use barge_motion::rao::RaoTable;
+use barge_motion::sea::SeaState;
+use barge_motion::synth::generate;
+use predictor_common::testing::{chain_settings, instantiate};
+use predictor_common::{InputChain, Persistence, Predictor};
+use predictor_wiener::chain::apply_chain;
+use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
+
+fn rmse<P: Predictor>(chain: &InputChain, inputs: &[[f64; 2]], truth: &[[f64; 2]], h: f64) -> [f64; 2] {
+    let (mut m, _) = instantiate::<P>(None, h, &chain_settings(chain)).unwrap();
+    let k = (h / 0.1f64).round() as usize;
+    let (mut se, mut n) = ([0.0; 2], 0.0);
+    for (t, u) in inputs.iter().enumerate() {
+        let (p, _) = m.sample(*u).unwrap();
+        if t >= 300 && t + k < truth.len() {
+            for a in 0..2 {
+                se[a] += (p[a] - truth[t + k][a]).powi(2);
+            }
+            n += 1.0;
+        }
+    }
+    se.map(|s| (s / n).sqrt())
+}
+
+#[test]
+fn beats_persistence_and_matches_its_theory_on_noisy_input() {
+    let sea = SeaState { hs_m: 3.0, tp_s: 12.0, gamma: 3.3 };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9002, 1500.0, 0.1);
+    let truth: Vec<[f64; 2]> = s.heave_m.iter().zip(&s.pitch_rad).map(|(a, b)| [*a, *b]).collect();
+    let rs = ResponseSpectrum::new(&sea, &rao);
+    for eq21 in [false, true] {
+        let chain = InputChain { noise_std: [0.063, 0.00239], eq21, omega_n: 0.8 };
+        let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 78);
+        let h = 2.0;
+        let wie = rmse::<Wiener>(&chain, &inputs, &truth, h);
+        let clean_weights = rmse::<Wiener>(&InputChain::CLEAN, &inputs, &truth, h);
+        let per = rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h);
+        let theory = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true).unwrap().error_std;
+        for a in 0..2 {
+            assert!(wie[a] < 0.3 * per[a], "eq21 {eq21} ch {a}: {} vs persistence {}", wie[a], per[a]);
+            assert!((wie[a] / theory[a] - 1.0).abs() < 0.15, "eq21 {eq21} ch {a}: empirical {} vs theory {}", wie[a], theory[a]);
+            assert!(wie[a] < 0.5 * clean_weights[a], "eq21 {eq21} ch {a}: {} vs clean-input weights {}", wie[a], clean_weights[a]);
+        }
+    }
+}
