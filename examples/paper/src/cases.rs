@@ -35,6 +35,8 @@ pub enum Variant {
     NoisyLstmStream,
     /// `predictor_kalman.ssd`: as `Noisy` with the Kalman predictor.
     NoisyKalman,
+    /// `noise_free_kalman.ssd`: as `NoiseFree` with the Kalman predictor.
+    NoiseFreeKalman,
     /// `prediction_lstm.ssd`: barge → LSTM predictor only (clean input, 0.1 s base step).
     PredLstm,
     /// `prediction_ar.ssd`: barge → AR predictor only.
@@ -45,7 +47,7 @@ pub enum Variant {
 
 impl Variant {
     /// All variants, in a fixed order.
-    pub const ALL: [Variant; 11] = [
+    pub const ALL: [Variant; 12] = [
         Variant::Oracle,
         Variant::NoiseFree,
         Variant::NoPredictionNoisy,
@@ -54,6 +56,7 @@ impl Variant {
         Variant::NoisyWiener,
         Variant::NoisyLstmStream,
         Variant::NoisyKalman,
+        Variant::NoiseFreeKalman,
         Variant::PredLstm,
         Variant::PredAr,
         Variant::PredWiener,
@@ -69,6 +72,7 @@ impl Variant {
             Variant::NoisyWiener => "predictor_wiener.ssd",
             Variant::NoisyLstmStream => "predictor_lstm_stream.ssd",
             Variant::NoisyKalman => "predictor_kalman.ssd",
+            Variant::NoiseFreeKalman => "noise_free_kalman.ssd",
             Variant::PredLstm => "prediction_lstm.ssd",
             Variant::PredAr => "prediction_ar.ssd",
             Variant::PredWiener => "prediction_wiener.ssd",
@@ -85,6 +89,7 @@ impl Variant {
             Variant::NoisyWiener => "wiener_noisy",
             Variant::NoisyLstmStream => "lstm_stream_noisy",
             Variant::NoisyKalman => "kalman_noisy",
+            Variant::NoiseFreeKalman => "kalman_noise_free",
             Variant::PredLstm => "pred_lstm",
             Variant::PredAr => "pred_ar",
             Variant::PredWiener => "pred_wiener",
@@ -120,7 +125,7 @@ impl Variant {
             Variant::NoisyAr | Variant::PredAr => Some("AR"),
             Variant::NoisyWiener | Variant::PredWiener => Some("Wiener"),
             Variant::NoisyLstmStream => Some("LSTM (streaming)"),
-            Variant::NoisyKalman => Some("Kalman"),
+            Variant::NoisyKalman | Variant::NoiseFreeKalman => Some("Kalman"),
             Variant::Oracle | Variant::NoPredictionNoisy => None,
         }
     }
@@ -273,6 +278,10 @@ pub struct Plan {
     pub wiener_windows_s: Vec<f64>,
     /// Beyond the paper: sensor noise scale factors (× the sensor FMU's default noise).
     pub noise_scales: Vec<f64>,
+    /// Horizons of the Kalman predictor without noise (group `own`) [s].
+    pub own_horizons_s: Vec<f64>,
+    /// Horizons of the shaped noise-aware predictors (group `shaping`) [s].
+    pub shaping_horizons_s: Vec<f64>,
     /// All nine sea states × these seeds (empty = the test sea only).
     pub seas_seeds: Vec<i64>,
 }
@@ -293,6 +302,8 @@ impl Plan {
             lstm_prediction_horizons_s: vec![0.5, 1.0, 2.0, 3.0, 4.0, 5.0],
             wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
             noise_scales: vec![0.0, 0.5, 1.0, 2.0],
+            own_horizons_s: vec![0.4, 0.5, 0.6, 0.7, 0.8],
+            shaping_horizons_s: vec![0.6, 0.9, 1.2],
             seas_seeds: Vec::new(),
         }
     }
@@ -344,6 +355,58 @@ pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f6
         .filter(|(_, s)| s.is_finite())
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(r, _)| (r.spec.variant, r.spec.x.unwrap_or(0.0)))
+}
+
+/// Notch frequency of the loop-aware shaping [rad/s]: the wreck's sling-suspension resonance,
+/// the peak of the wreck-heave residual spectrum with an MSE-optimal predictor in the loop.
+pub const SHAPING_NOTCH_RAD_S: f64 = 1.29;
+/// Quality factor of the shaping notch.
+pub const SHAPING_NOTCH_Q: f64 = 3.0;
+
+/// The cases of the closed-loop predictor study (`loop_section`): without noise, the Kalman
+/// predictor on clean input (group `own`); with the paper's noise + Eq. 21, the noise-aware
+/// Kalman and Wiener predictors with the shaping notch (group `shaping`), at the loop horizons.
+pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
+    let d = &plan.durations;
+    let mut v = Vec::new();
+    for &h in &plan.own_horizons_s {
+        v.push(
+            CaseSpec::new(
+                format!("own_kalman_{}", fmt_x(h)),
+                "own",
+                format!("SAHC + Kalman {h} s (no noise)"),
+                Variant::NoiseFreeKalman,
+                Mode::Sahc,
+                d,
+                false,
+            )
+            .set("predictor.horizon", h)
+            .at(h),
+        );
+    }
+    for var in [Variant::NoisyKalman, Variant::NoisyWiener] {
+        for &h in &plan.shaping_horizons_s {
+            v.push(
+                CaseSpec::new(
+                    format!("shaping_{}_{}", var.key(), fmt_x(h)),
+                    "shaping",
+                    format!(
+                        "SAHC + {} {h} s + notch {SHAPING_NOTCH_RAD_S} rad/s (noise, filter)",
+                        var.predictor().unwrap_or("?")
+                    ),
+                    var,
+                    Mode::Sahc,
+                    d,
+                    false,
+                )
+                .set("predictor.horizon", h)
+                .set("predictor.notch_omega", SHAPING_NOTCH_RAD_S)
+                .set("predictor.notch_q", SHAPING_NOTCH_Q)
+                .at(h),
+            );
+        }
+    }
+    v
 }
 
 /// A case whose predictor reads the sensor's Kalman estimator (`sensor.estimator` = 1): the
@@ -540,6 +603,8 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             }
         }
     }
+    // Loop-aware shaping and the project's own predictor in the loop (`loop_section`)
+    v.extend(loop_cases(plan));
     // Figs. 9 and 11: prediction only, clean input, the sweep length (series kept for Fig. 11)
     for var in [Variant::PredLstm, Variant::PredAr, Variant::PredWiener] {
         let hs = if var == Variant::PredLstm {

@@ -9,6 +9,7 @@
 //! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's).
 
 pub mod cases;
+pub mod loop_section;
 pub mod metrics;
 pub mod observer;
 pub mod paper_values;

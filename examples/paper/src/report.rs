@@ -1294,6 +1294,7 @@ pub fn write_all(
     let _ = writeln!(md);
     std_table(&mut md, &idx, results, &swap);
     beyond_section(&mut md, &idx, results, &best_h, &f12, &perr);
+    crate::loop_section::write(&mut md, out, results)?;
     let _ = writeln!(md, "## Predictions (Figs. 9 and 11: `fig9_prediction_nrmse.svg/.csv`, `fig11_rolling_predictions.svg/.csv`)\n");
     let _ = writeln!(md, "nRMSE = RMSE(prediction(t) − truth(t + horizon)) / STD(truth), after the warm-up, from the predictor FMUs' outputs in the master runs (noisy rows include the filter's error: they are measured against the clean motion). The paper's Fig. 9 varies the LSTM input length (10–30 s); that needs one network trained per input length, which the predictor crates do not ship, so the input-size comparison is made with the Wiener predictor's `window` parameter (10–30 s), set by the scenario (`fig9w_*`); the LSTM, AR and Wiener rows with clean input come from the prediction-only systems `prediction_{{lstm,ar,wiener}}.ssd` (barge → predictor, 0.1 s step, the sweep length). Fig. 11 (`fig11_rolling_predictions`) shows the LSTM at 0.5, 2 and 5 s (the Wiener predictor if the LSTM failed).\n");
     let _ = writeln!(
