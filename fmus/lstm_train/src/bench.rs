@@ -3,7 +3,7 @@
 //!
 //! * Inference latency per prediction through each FMU's own code path
 //!   (`PredictorFmu::sample`, horizon 3 s, one thread, the shipped resources): persistence,
-//!   AR, Wiener (30 s window), windowed LSTM, streaming LSTM. Wall time per sample of the test
+//!   AR, Wiener (30 s window), Kalman, windowed LSTM, streaming LSTM. Wall time per sample of the test
 //!   record after the warm-up [µs].
 //! * The same networks in candle at batch 1 (windowed: one 25 s window; streaming: one step +
 //!   head), for comparison with the hand-written loops.
@@ -93,6 +93,12 @@ pub fn fmu_latencies(root: &Path) -> Vec<Latency> {
         )
         .map_err(e),
         fmu_latency::<predictor_wiener::Wiener>(None, 5000, "Wiener, 30 s joint window").map_err(e),
+        fmu_latency::<predictor_kalman::Kalman>(
+            None,
+            5000,
+            "Kalman, 32 two-stage bands (128 states), steady-state gain",
+        )
+        .map_err(e),
         fmu_latency::<predictor_lstm::Lstm>(
             Some(&r("predictor_lstm")),
             500,

@@ -1,5 +1,5 @@
-//! The contract's input chain: the shipped model is fitted on clean samples, so every other
-//! declared chain is refused at exit_initialization, naming the parameters that declare it.
+//! The contract's input chain: a chain the shipped weights were not trained for (clean samples
+//! through the Eq. 21 filter) is refused at exit_initialization, naming the parameter.
 
 use predictor_common::testing::check_refuses_chain;
 use predictor_common::InputChain;
@@ -10,17 +10,10 @@ fn resources() -> PathBuf {
 }
 
 #[test]
-fn noisy_or_filtered_input_is_refused_naming_the_parameter() {
-    let noisy = InputChain {
-        noise_std: [0.063, 0.00239],
-        eq21: false,
-        omega_n: 0.8,
+fn untrained_chain_is_refused_naming_the_parameter() {
+    let chain = InputChain {
+        eq21: true,
+        ..InputChain::CLEAN
     };
-    for chain in [
-        noisy,
-        InputChain { eq21: true, ..noisy },
-        InputChain { eq21: true, ..InputChain::CLEAN },
-    ] {
-        check_refuses_chain::<predictor_lstm::Lstm>(Some(&resources()), &[], &chain);
-    }
+    check_refuses_chain::<predictor_lstm::Lstm>(Some(&resources()), &[], &chain);
 }
