@@ -22,6 +22,23 @@
 //! The channels are scaled to unit variance before the solve (conditioning only).
 //!
 //! The theoretical error variance C_yy(0) − wᵀc_uy is available ([`WienerWeights::error_std`]).
+//!
+//! **Noise-aware** ([`wiener_weights_chain`], what the FMU uses): the inputs are u = f ∗ (x + n)
+//! as the contract declares them (`noise_heave`, `noise_pitch`, `input_filter`, `omega_n`;
+//! [`chain::ChainModel`]: f the Eq. 21 taps in the sensor's timing, or δ), the target is the
+//! clean motion. The input covariances get |G(ω)|² on the spectrum plus the filtered noise
+//! δ_ab σ_a² Σ_j f_j f_{j+|m|}; the target–input covariances get conj(G(ω)), G = Σ_j f_j e^{iωjΔ}.
+//! On clean input this is the predictor above. With the paper's noise and Eq. 21 at 3 s it
+//! reaches nRMSE 0.20 / 0.13 (heave / pitch) on the test sea, where the clean-input weights give
+//! more than the signal's own STD.
+//!
+//! **Spectrum** (`spectrum`): 0 = JONSWAP(`hs`, `tp`, `gamma`) × the RAOs; 1 = estimated from the
+//! input itself ([`estimate`]: Welch over the last `estimate_length`, the chain divided out),
+//! refitted every `refit_period`; the FMU is not `ready` before `estimate_length` of input.
+//! Measured within 1.04–1.11× of the true-spectrum optimum on noisy chains (`fmus/EVALUATION.md`).
+//!
+//! **Shaping** (`notch_omega` > 0, `notch_q`): a causal notch on the prediction
+//! (`predictor_common::shaping`), for the salvage loop (`fmus/PREDICTORS.md`).
 #![deny(unsafe_code)]
 
 use barge_motion::rao::RaoTable;
