@@ -820,6 +820,8 @@ fn salvage_checks_against_packaged_fmus() {
         "predictor_ar.ssd",
         "predictor_wiener.ssd",
         "predictor_lstm_stream.ssd",
+        "predictor_kalman.ssd",
+        "noise_free_kalman.ssd",
         "prediction_ar.ssd",
         "prediction_lstm.ssd",
         "prediction_wiener.ssd",
