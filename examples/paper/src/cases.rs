@@ -303,7 +303,7 @@ impl Plan {
             wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
             noise_scales: vec![0.0, 0.5, 1.0, 2.0],
             own_horizons_s: vec![0.4, 0.5, 0.6, 0.7, 0.8],
-            shaping_horizons_s: vec![0.6, 0.9, 1.2],
+            shaping_horizons_s: vec![0.9, 1.2, 1.5, 1.8],
             seas_seeds: Vec::new(),
         }
     }
@@ -362,6 +362,8 @@ pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f6
 pub const SHAPING_NOTCH_RAD_S: f64 = 1.29;
 /// Quality factor of the shaping notch.
 pub const SHAPING_NOTCH_Q: f64 = 3.0;
+/// A wider notch tried beside it.
+pub const SHAPING_NOTCH_Q_WIDE: f64 = 1.5;
 
 /// The cases of the closed-loop predictor study (`loop_section`): without noise, the Kalman
 /// predictor on clean input (group `own`); with the paper's noise + Eq. 21, the noise-aware
@@ -384,26 +386,36 @@ pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
             .at(h),
         );
     }
-    for var in [Variant::NoisyKalman, Variant::NoisyWiener] {
-        for &h in &plan.shaping_horizons_s {
-            v.push(
-                CaseSpec::new(
-                    format!("shaping_{}_{}", var.key(), fmt_x(h)),
-                    "shaping",
-                    format!(
-                        "SAHC + {} {h} s + notch {SHAPING_NOTCH_RAD_S} rad/s (noise, filter)",
-                        var.predictor().unwrap_or("?")
-                    ),
-                    var,
-                    Mode::Sahc,
-                    d,
-                    false,
-                )
-                .set("predictor.horizon", h)
-                .set("predictor.notch_omega", SHAPING_NOTCH_RAD_S)
-                .set("predictor.notch_q", SHAPING_NOTCH_Q)
-                .at(h),
-            );
+    for (var, qs) in [
+        (Variant::NoisyKalman, &[SHAPING_NOTCH_Q, SHAPING_NOTCH_Q_WIDE][..]),
+        (Variant::NoisyWiener, &[SHAPING_NOTCH_Q][..]),
+    ] {
+        for &q in qs {
+            for &h in &plan.shaping_horizons_s {
+                let tag = if q == SHAPING_NOTCH_Q {
+                    String::new()
+                } else {
+                    format!("q{}_", fmt_x(q).trim_start_matches('p'))
+                };
+                v.push(
+                    CaseSpec::new(
+                        format!("shaping_{}_{tag}{}", var.key(), fmt_x(h)),
+                        "shaping",
+                        format!(
+                            "SAHC + {} {h} s + notch {SHAPING_NOTCH_RAD_S} rad/s Q {q} (noise, filter)",
+                            var.predictor().unwrap_or("?")
+                        ),
+                        var,
+                        Mode::Sahc,
+                        d,
+                        false,
+                    )
+                    .set("predictor.horizon", h)
+                    .set("predictor.notch_omega", SHAPING_NOTCH_RAD_S)
+                    .set("predictor.notch_q", q)
+                    .at(h),
+                );
+            }
         }
     }
     v

@@ -90,7 +90,7 @@ fn predictor_name(s: &CaseSpec) -> String {
         .find(|(k, _)| k == "predictor.window")
         .map(|(_, v)| format!(", window {v} s"))
         .unwrap_or_default();
-    let input = if s.variant.prediction_only() || s.variant == Variant::NoiseFree {
+    let input = if s.variant.prediction_only() || !s.variant.has_sensor() {
         "clean input"
     } else if s
         .sets
