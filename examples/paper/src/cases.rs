@@ -303,7 +303,7 @@ impl Plan {
             wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
             noise_scales: vec![0.0, 0.5, 1.0, 2.0],
             own_horizons_s: vec![0.4, 0.5, 0.6, 0.7, 0.8],
-            shaping_horizons_s: vec![0.9, 1.2, 1.5, 1.8],
+            shaping_horizons_s: vec![0.9, 1.2, 1.4, 1.6],
             seas_seeds: Vec::new(),
         }
     }
@@ -362,8 +362,9 @@ pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f6
 pub const SHAPING_NOTCH_RAD_S: f64 = 1.29;
 /// Quality factor of the shaping notch.
 pub const SHAPING_NOTCH_Q: f64 = 3.0;
-/// A wider notch tried beside it.
+/// Wider notches tried beside it (Kalman predictor).
 pub const SHAPING_NOTCH_Q_WIDE: f64 = 1.5;
+pub const SHAPING_NOTCH_Q_WIDEST: f64 = 1.0;
 
 /// The cases of the closed-loop predictor study (`loop_section`): without noise, the Kalman
 /// predictor on clean input (group `own`); with the paper's noise + Eq. 21, the noise-aware
@@ -387,7 +388,14 @@ pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
         );
     }
     for (var, qs) in [
-        (Variant::NoisyKalman, &[SHAPING_NOTCH_Q, SHAPING_NOTCH_Q_WIDE][..]),
+        (
+            Variant::NoisyKalman,
+            &[
+                SHAPING_NOTCH_Q,
+                SHAPING_NOTCH_Q_WIDE,
+                SHAPING_NOTCH_Q_WIDEST,
+            ][..],
+        ),
         (Variant::NoisyWiener, &[SHAPING_NOTCH_Q][..]),
     ] {
         for &q in qs {

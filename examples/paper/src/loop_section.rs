@@ -61,7 +61,11 @@ pub fn welch(x: &[f64], dt_s: f64) -> Vec<(f64, f64)> {
 
 /// RMS of a PSD over [lo, hi) rad/s.
 pub fn band_rms(psd: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
-    let dw = if psd.len() > 1 { psd[1].0 - psd[0].0 } else { 0.0 };
+    let dw = if psd.len() > 1 {
+        psd[1].0 - psd[0].0
+    } else {
+        0.0
+    };
     psd.iter()
         .filter(|(w, _)| *w >= lo && *w < hi)
         .map(|(_, p)| p * dw)
@@ -85,7 +89,11 @@ fn best<'a>(
         .iter()
         .filter(|r| r.spec.group == group && variant.is_none_or(|v| r.spec.variant == v))
         .filter(|r| pred(&r.spec))
-        .filter(|r| r.metrics.as_ref().is_some_and(|m| m.wreck_heave_std_m.is_finite()))
+        .filter(|r| {
+            r.metrics
+                .as_ref()
+                .is_some_and(|m| m.wreck_heave_std_m.is_finite())
+        })
         .min_by(|a, b| {
             let (x, y) = (a.metrics.as_ref(), b.metrics.as_ref());
             x.map(|m| m.wreck_heave_std_m)
@@ -103,7 +111,9 @@ fn refusal(results: &[CaseResult], group: &str, variant: Option<Variant>) -> Opt
 }
 
 fn estimator(s: &CaseSpec) -> bool {
-    s.sets.iter().any(|(k, v)| k == "sensor.estimator" && v == "1")
+    s.sets
+        .iter()
+        .any(|(k, v)| k == "sensor.estimator" && v == "1")
 }
 
 /// Append the section to `md`, write `loop_spectrum.csv` to `out`.
@@ -116,7 +126,10 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
     let red = |r: &CaseResult| -> Option<f64> {
         Some(reduction_pct(r.metrics.as_ref()?.wreck_heave_std_m, none?))
     };
-    let _ = writeln!(md, "\n## Predictors in the loop: every predictor × input chain\n");
+    let _ = writeln!(
+        md,
+        "\n## Predictors in the loop: every predictor × input chain\n"
+    );
     let _ = writeln!(
         md,
         "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
@@ -131,24 +144,119 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
         &'static str,
     );
     let rows: [Row; 13] = [
-        ("oracle (true motion, shifted)", "clean", "fig12", None, |_| true, "the loop itself: hydraulics and sling dynamics"),
-        ("windowed LSTM", "clean", "fig13", Some(Variant::NoiseFree), |_| true, "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)"),
-        ("Kalman", "clean", "own", Some(Variant::NoiseFreeKalman), |_| true, "model error only (nRMSE ≈ 0.003 at 0.6 s)"),
-        ("windowed LSTM", "noise + Eq. 21", "horizon_sweep", Some(Variant::Noisy), |_| true, "weights trained for this chain (refused without)"),
-        ("AR", "noise + Eq. 21", "horizon_sweep", Some(Variant::NoisyAr), |_| true, "fitted on clean motion: refuses a noisy chain"),
-        ("Wiener (noise-aware)", "noise + Eq. 21", "horizon_sweep", Some(Variant::NoisyWiener), |_| true, "noise amplified by the loop near the sling resonance"),
-        ("Kalman", "noise + Eq. 21", "horizon_sweep", Some(Variant::NoisyKalman), |_| true, "noise amplified by the loop near the sling resonance"),
-        ("Wiener (noise-aware) + notch", "noise + Eq. 21", "shaping", Some(Variant::NoisyWiener), |_| true, "residual prediction error in the wave band; notch phase lag"),
-        ("Kalman + notch", "noise + Eq. 21", "shaping", Some(Variant::NoisyKalman), |_| true, "residual prediction error in the wave band; notch phase lag"),
-        ("streaming LSTM", "noise + Eq. 21", "swap", Some(Variant::NoisyLstmStream), |_| true, "one horizon (3 s) run; weights for the chain"),
-        ("windowed LSTM", "Kalman estimator", "estimator", Some(Variant::Noisy), estimator, "clean weights on the estimator's residual"),
-        ("AR", "Kalman estimator", "estimator", Some(Variant::NoisyAr), estimator, "the estimator's residual noise, iterated"),
-        ("Wiener", "Kalman estimator", "estimator", Some(Variant::NoisyWiener), estimator, "the estimator's residual noise (declared clean)"),
+        (
+            "oracle (true motion, shifted)",
+            "clean",
+            "fig12",
+            None,
+            |_| true,
+            "the loop itself: hydraulics and sling dynamics",
+        ),
+        (
+            "windowed LSTM",
+            "clean",
+            "fig13",
+            Some(Variant::NoiseFree),
+            |_| true,
+            "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
+        ),
+        (
+            "Kalman",
+            "clean",
+            "own",
+            Some(Variant::NoiseFreeKalman),
+            |_| true,
+            "model error only (nRMSE ≈ 0.003 at 0.6 s)",
+        ),
+        (
+            "windowed LSTM",
+            "noise + Eq. 21",
+            "horizon_sweep",
+            Some(Variant::Noisy),
+            |_| true,
+            "weights trained for this chain (refused without)",
+        ),
+        (
+            "AR",
+            "noise + Eq. 21",
+            "horizon_sweep",
+            Some(Variant::NoisyAr),
+            |_| true,
+            "fitted on clean motion: refuses a noisy chain",
+        ),
+        (
+            "Wiener (noise-aware)",
+            "noise + Eq. 21",
+            "horizon_sweep",
+            Some(Variant::NoisyWiener),
+            |_| true,
+            "noise amplified by the loop near the sling resonance",
+        ),
+        (
+            "Kalman",
+            "noise + Eq. 21",
+            "horizon_sweep",
+            Some(Variant::NoisyKalman),
+            |_| true,
+            "noise amplified by the loop near the sling resonance",
+        ),
+        (
+            "Wiener (noise-aware) + notch",
+            "noise + Eq. 21",
+            "shaping",
+            Some(Variant::NoisyWiener),
+            |_| true,
+            "residual prediction error in the wave band; notch phase lag",
+        ),
+        (
+            "Kalman + notch",
+            "noise + Eq. 21",
+            "shaping",
+            Some(Variant::NoisyKalman),
+            |_| true,
+            "residual prediction error in the wave band; notch phase lag",
+        ),
+        (
+            "streaming LSTM",
+            "noise + Eq. 21",
+            "swap",
+            Some(Variant::NoisyLstmStream),
+            |_| true,
+            "one horizon (3 s) run; weights for the chain",
+        ),
+        (
+            "windowed LSTM",
+            "Kalman estimator",
+            "estimator",
+            Some(Variant::Noisy),
+            estimator,
+            "clean weights on the estimator's residual",
+        ),
+        (
+            "AR",
+            "Kalman estimator",
+            "estimator",
+            Some(Variant::NoisyAr),
+            estimator,
+            "the estimator's residual noise, iterated",
+        ),
+        (
+            "Wiener",
+            "Kalman estimator",
+            "estimator",
+            Some(Variant::NoisyWiener),
+            estimator,
+            "the estimator's residual noise (declared clean)",
+        ),
     ];
     for (p, chain, group, var, pred, limit) in rows {
         match best(results, group, var, pred) {
             Some(r) => {
-                let m = r.metrics.as_ref().map(|m| m.wreck_heave_std_m).unwrap_or(f64::NAN);
+                let m = r
+                    .metrics
+                    .as_ref()
+                    .map(|m| m.wreck_heave_std_m)
+                    .unwrap_or(f64::NAN);
                 let _ = writeln!(
                     md,
                     "| {p} | {chain} | {} | {m:.4} | {} | {limit} |",
@@ -189,17 +297,33 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
                 .iter()
                 .filter_map(|v| best(results, g, Some(*v), |_| true))
                 .min_by(|a, b| {
-                    let s = |r: &CaseResult| r.metrics.as_ref().map(|m| m.wreck_heave_std_m).unwrap_or(f64::INFINITY);
+                    let s = |r: &CaseResult| {
+                        r.metrics
+                            .as_ref()
+                            .map(|m| m.wreck_heave_std_m)
+                            .unwrap_or(f64::INFINITY)
+                    };
                     s(a).total_cmp(&s(b))
                 })
         })
         .min_by(|a, b| {
-            let s = |r: &CaseResult| r.metrics.as_ref().map(|m| m.wreck_heave_std_m).unwrap_or(f64::INFINITY);
+            let s = |r: &CaseResult| {
+                r.metrics
+                    .as_ref()
+                    .map(|m| m.wreck_heave_std_m)
+                    .unwrap_or(f64::INFINITY)
+            };
             s(a).total_cmp(&s(b))
         });
-    let unshaped = best(results, "horizon_sweep", Some(Variant::NoisyKalman), |_| true);
+    let unshaped = best(results, "horizon_sweep", Some(Variant::NoisyKalman), |_| {
+        true
+    });
     let mut spectra: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for (label, r) in [("oracle best lead", oracle), ("best with noise", shaped), ("Kalman, no notch", unshaped)] {
+    for (label, r) in [
+        ("oracle best lead", oracle),
+        ("best with noise", shaped),
+        ("Kalman, no notch", unshaped),
+    ] {
         if let Some(r) = r {
             if let Some(x) = wreck_heave(r) {
                 spectra.push((format!("{label}: {}", r.spec.label), welch(&x, 0.1)));
@@ -216,18 +340,29 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
         );
     }
     if !spectra.is_empty() {
-        let _ = writeln!(md, "\nWreck heave, RMS per band (m), from its spectrum (`loop_spectrum.csv`):\n");
+        let _ = writeln!(
+            md,
+            "\nWreck heave, RMS per band (m), from its spectrum (`loop_spectrum.csv`):\n"
+        );
         let _ = writeln!(
             md,
             "| case | {} | total 0–2 rad/s |\n|---|{}---|",
-            BANDS.iter().map(|(a, b, n)| format!("{a}–{b} rad/s ({n})")).collect::<Vec<_>>().join(" | "),
+            BANDS
+                .iter()
+                .map(|(a, b, n)| format!("{a}–{b} rad/s ({n})"))
+                .collect::<Vec<_>>()
+                .join(" | "),
             "---|".repeat(BANDS.len())
         );
         for (label, psd) in &spectra {
             let _ = writeln!(
                 md,
                 "| {label} | {} | {:.4} |",
-                BANDS.iter().map(|(a, b, _)| format!("{:.4}", band_rms(psd, *a, *b))).collect::<Vec<_>>().join(" | "),
+                BANDS
+                    .iter()
+                    .map(|(a, b, _)| format!("{:.4}", band_rms(psd, *a, *b)))
+                    .collect::<Vec<_>>()
+                    .join(" | "),
                 band_rms(psd, 0.0, OMEGA_MAX + 1.0)
             );
         }

@@ -18,8 +18,14 @@ fn noisy_or_filtered_input_is_refused_naming_the_parameter() {
     };
     for chain in [
         noisy,
-        InputChain { eq21: true, ..noisy },
-        InputChain { eq21: true, ..InputChain::CLEAN },
+        InputChain {
+            eq21: true,
+            ..noisy
+        },
+        InputChain {
+            eq21: true,
+            ..InputChain::CLEAN
+        },
     ] {
         check_refuses_chain::<predictor_ar::Ar>(Some(&resources()), &[], &chain);
     }

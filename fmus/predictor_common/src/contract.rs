@@ -269,7 +269,9 @@ pub fn describe<P: Predictor>() -> ModelDescription {
     .start(DEFAULT_OMEGA_N)
     .min(1e-3)
     .max(1e3)
-    .describe("Natural frequency of the Eq. 21 low-pass the inputs passed (used when input_filter = 1)");
+    .describe(
+        "Natural frequency of the Eq. 21 low-pass the inputs passed (used when input_filter = 1)",
+    );
     b.integer(
         vr::INPUT_FILTER,
         "input_filter",
@@ -279,7 +281,9 @@ pub fn describe<P: Predictor>() -> ModelDescription {
     .start_int(0)
     .min(0.0)
     .max(1.0)
-    .describe("0: the inputs are the (noisy) measurement samples; 1: they passed the Eq. 21 low-pass");
+    .describe(
+        "0: the inputs are the (noisy) measurement samples; 1: they passed the Eq. 21 low-pass",
+    );
     for (i, p) in P::extra_parameters().iter().enumerate() {
         let v = b
             .real(

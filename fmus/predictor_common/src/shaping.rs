@@ -86,7 +86,11 @@ mod tests {
         // −3 dB at the band edges ω0 (√(1 + 1/4Q²) ± 1/2Q).
         let q: f64 = 3.0;
         let hi = 1.29 * ((1.0 + 1.0 / (4.0 * q * q)).sqrt() + 0.5 / q);
-        assert!((n.gain(hi, dt) - 0.5f64.sqrt()).abs() < 0.02, "{}", n.gain(hi, dt));
+        assert!(
+            (n.gain(hi, dt) - 0.5f64.sqrt()).abs() < 0.02,
+            "{}",
+            n.gain(hi, dt)
+        );
         // The Tp 12 s wave peak passes within 5 %.
         assert!(n.gain(0.52, dt) > 0.95);
         // A sinusoid at ω0, filtered in time, dies out; one at 0.52 rad/s keeps its amplitude.

@@ -69,9 +69,18 @@ fn main() {
     let horizons: &[f64] = if quick { &[0.5, 3.0] } else { &HORIZONS };
     let w = vr::FIRST_EXTRA;
     for &(hs, tp, seed, label) in seas {
-        let sea = SeaState { hs_m: hs, tp_s: tp, gamma: 3.3 };
+        let sea = SeaState {
+            hs_m: hs,
+            tp_s: tp,
+            gamma: 3.3,
+        };
         let s = generate(&sea, &rao, seed, 2000.0, DT);
-        let truth: Vec<[f64; 2]> = s.heave_m.iter().zip(&s.pitch_rad).map(|(a, b)| [*a, *b]).collect();
+        let truth: Vec<[f64; 2]> = s
+            .heave_m
+            .iter()
+            .zip(&s.pitch_rad)
+            .map(|(a, b)| [*a, *b])
+            .collect();
         let sd = [0, 1].map(|a| {
             let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
             (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
@@ -79,11 +88,35 @@ fn main() {
         let noise = [0.2 * sd[0], 0.2 * sd[1]];
         let chains = [
             ("clean", InputChain::CLEAN),
-            ("noisy", InputChain { noise_std: noise, eq21: false, omega_n: 0.8 }),
-            ("noisy_eq21", InputChain { noise_std: noise, eq21: true, omega_n: 0.8 }),
+            (
+                "noisy",
+                InputChain {
+                    noise_std: noise,
+                    eq21: false,
+                    omega_n: 0.8,
+                },
+            ),
+            (
+                "noisy_eq21",
+                InputChain {
+                    noise_std: noise,
+                    eq21: true,
+                    omega_n: 0.8,
+                },
+            ),
         ];
-        println!("\n## {label}: noise {:.4} m / {:.5} rad\n", noise[0], noise[1]);
-        println!("| chain | predictor | {} | µs/sample |", horizons.iter().map(|h| format!("{h} s")).collect::<Vec<_>>().join(" | "));
+        println!(
+            "\n## {label}: noise {:.4} m / {:.5} rad\n",
+            noise[0], noise[1]
+        );
+        println!(
+            "| chain | predictor | {} | µs/sample |",
+            horizons
+                .iter()
+                .map(|h| format!("{h} s"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
         println!("|---|---|{}---|", "---|".repeat(horizons.len()));
         for (name, chain) in chains {
             let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, DT, seed + 7);
@@ -97,17 +130,35 @@ fn main() {
                 let us = r.iter().map(|x| x.1).sum::<f64>() / r.len() as f64;
                 rows.push((label.to_string(), r.into_iter().map(|x| x.0).collect(), us));
             };
-            add("optimum (Wiener, true spectrum)", &|h| run::<Wiener>(&preset_w, &chain, &inputs, &truth, h));
-            add("Wiener, estimated spectrum", &|h| run::<Wiener>(&est_w, &chain, &inputs, &truth, h));
-            add("Kalman, true spectrum", &|h| run::<Kalman>(&preset_k, &chain, &inputs, &truth, h));
-            add("Kalman, estimated spectrum", &|h| run::<Kalman>(&est_k, &chain, &inputs, &truth, h));
-            add("persistence", &|h| run::<Persistence>(&[], &InputChain::CLEAN, &inputs, &truth, h));
+            add("optimum (Wiener, true spectrum)", &|h| {
+                run::<Wiener>(&preset_w, &chain, &inputs, &truth, h)
+            });
+            add("Wiener, estimated spectrum", &|h| {
+                run::<Wiener>(&est_w, &chain, &inputs, &truth, h)
+            });
+            add("Kalman, true spectrum", &|h| {
+                run::<Kalman>(&preset_k, &chain, &inputs, &truth, h)
+            });
+            add("Kalman, estimated spectrum", &|h| {
+                run::<Kalman>(&est_k, &chain, &inputs, &truth, h)
+            });
+            add("persistence", &|h| {
+                run::<Persistence>(&[], &InputChain::CLEAN, &inputs, &truth, h)
+            });
             let opt = rows[0].1.clone();
             for (label, r, us) in &rows {
                 let cells: Vec<String> = r
                     .iter()
                     .zip(&opt)
-                    .map(|(x, o)| format!("{:.3} / {:.3} ({:.2}× / {:.2}×)", x[0], x[1], x[0] / o[0], x[1] / o[1]))
+                    .map(|(x, o)| {
+                        format!(
+                            "{:.3} / {:.3} ({:.2}× / {:.2}×)",
+                            x[0],
+                            x[1],
+                            x[0] / o[0],
+                            x[1] / o[1]
+                        )
+                    })
                     .collect();
                 println!("| {name} | {label} | {} | {us:.1} |", cells.join(" | "));
             }

@@ -194,11 +194,9 @@ impl Predictor for Kalman {
         self.source = match e[3] {
             x if x == 0.0 => SpectrumSource::Preset,
             x if x == 1.0 => SpectrumSource::Estimated,
-            x => {
-                return Err(ModelError::Error(format!(
-                    "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
-                )))
-            }
+            x => return Err(ModelError::Error(format!(
+                "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
+            ))),
         };
         if e[6].fract() != 0.0 {
             return Err(ModelError::Error(format!(

@@ -117,7 +117,12 @@ pub fn fit_resonators(
         }
         let wc = 0.5 * (a0 + a1);
         let zeta = (bandwidth * width / (2.0 * wc)).min(0.7);
-        cand.push((wc, zeta, [(v0.0 / norm, v0.1 / norm), (v1.0 / norm, v1.1 / norm)], lambda));
+        cand.push((
+            wc,
+            zeta,
+            [(v0.0 / norm, v0.1 / norm), (v1.0 / norm, v1.1 / norm)],
+            lambda,
+        ));
     }
     if cand.is_empty() {
         return None;
@@ -286,7 +291,11 @@ pub fn discretise(res: &Resonators, chain: &InputChain, dt_s: f64) -> Discrete {
             pst = &pst + &ak * &pst * ak.transpose();
             ak = &ak * &ak;
         }
-        let scale = if pst[(0, 0)] > 0.0 { 1.0 / pst[(0, 0)] } else { 1.0 };
+        let scale = if pst[(0, 0)] > 0.0 {
+            1.0 / pst[(0, 0)]
+        } else {
+            1.0
+        };
         for r in 0..bs {
             for s in 0..bs {
                 phi[(bs * j + r, bs * j + s)] = f22t[(r, s)];
@@ -455,7 +464,8 @@ impl Filter {
         let sig = &d.c * &st * d.c.transpose();
         let cp = &pred * &st * pred.transpose();
         // Var(x(t+h) − C e^{Ah} ŝ) = Var(x) − C e Σ eᵀ Cᵀ + C e P eᵀ Cᵀ  (unbiased model).
-        let model_error_std = [0, 1].map(|a| (sig[(a, a)] - cp[(a, a)] + pe[(a, a)]).max(0.0).sqrt());
+        let model_error_std =
+            [0, 1].map(|a| (sig[(a, a)] - cp[(a, a)] + pe[(a, a)]).max(0.0).sqrt());
         let flat = |m: &DMatrix<f64>| -> Vec<f64> {
             let mut v = Vec::with_capacity(m.len());
             for r in 0..m.nrows() {

@@ -11,7 +11,12 @@ use predictor_kalman::Kalman;
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum};
 
-fn rmse<P: Predictor>(chain: &InputChain, inputs: &[[f64; 2]], truth: &[[f64; 2]], h: f64) -> [f64; 2] {
+fn rmse<P: Predictor>(
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h: f64,
+) -> [f64; 2] {
     let (mut m, _) = instantiate::<P>(None, h, &chain_settings(chain)).unwrap();
     let k = (h / 0.1f64).round() as usize;
     let (mut se, mut n) = ([0.0; 2], 0.0);
@@ -29,20 +34,45 @@ fn rmse<P: Predictor>(chain: &InputChain, inputs: &[[f64; 2]], truth: &[[f64; 2]
 
 #[test]
 fn beats_persistence_on_noisy_filtered_input() {
-    let sea = SeaState { hs_m: 3.0, tp_s: 12.0, gamma: 3.3 };
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
     let rao = RaoTable::embedded_default();
     let s = generate(&sea, &rao, 9001, 700.0, 0.1);
-    let truth: Vec<[f64; 2]> = s.heave_m.iter().zip(&s.pitch_rad).map(|(a, b)| [*a, *b]).collect();
-    let chain = InputChain { noise_std: [0.063, 0.00239], eq21: true, omega_n: 0.8 };
+    let truth: Vec<[f64; 2]> = s
+        .heave_m
+        .iter()
+        .zip(&s.pitch_rad)
+        .map(|(a, b)| [*a, *b])
+        .collect();
+    let chain = InputChain {
+        noise_std: [0.063, 0.00239],
+        eq21: true,
+        omega_n: 0.8,
+    };
     let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 77);
     let rs = ResponseSpectrum::new(&sea, &rao);
     for h in [1.0, 3.0] {
         let kal = rmse::<Kalman>(&chain, &inputs, &truth, h);
         let per = rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h);
-        let opt = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true).unwrap().error_std;
+        let opt = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true)
+            .unwrap()
+            .error_std;
         for a in 0..2 {
-            assert!(kal[a] < 0.3 * per[a], "h {h} ch {a}: Kalman {} vs persistence {}", kal[a], per[a]);
-            assert!(kal[a] < 1.3 * opt[a], "h {h} ch {a}: Kalman {} vs optimum {}", kal[a], opt[a]);
+            assert!(
+                kal[a] < 0.3 * per[a],
+                "h {h} ch {a}: Kalman {} vs persistence {}",
+                kal[a],
+                per[a]
+            );
+            assert!(
+                kal[a] < 1.3 * opt[a],
+                "h {h} ch {a}: Kalman {} vs optimum {}",
+                kal[a],
+                opt[a]
+            );
         }
     }
 }
@@ -51,7 +81,10 @@ fn beats_persistence_on_noisy_filtered_input() {
 #[test]
 fn bad_stages_is_refused_naming_it() {
     let stages = predictor_common::vr::FIRST_EXTRA
-        + Kalman::extra_parameters().iter().position(|p| p.name == "stages").unwrap() as u32;
+        + Kalman::extra_parameters()
+            .iter()
+            .position(|p| p.name == "stages")
+            .unwrap() as u32;
     match instantiate::<Kalman>(None, 1.0, &[(stages, 1.5)]) {
         Err(fmi2_export::ModelError::Error(m)) => assert!(m.contains("stages"), "{m}"),
         other => panic!("accepted: {:?}", other.map(|_| ())),

@@ -121,19 +121,15 @@ impl Predictor for LstmStream {
         }
         let idx = match cfg.chain.tag() {
             "clean" if w == 0.0 => 0,
-            "clean" => {
-                return Err(ModelError::Error(format!(
-                    "weights: 1 selects the noisy-trained set, but the inputs are declared clean ({})",
-                    cfg.chain.describe()
-                )))
-            }
+            "clean" => return Err(ModelError::Error(format!(
+                "weights: 1 selects the noisy-trained set, but the inputs are declared clean ({})",
+                cfg.chain.describe()
+            ))),
             "noisy_eq21" if self.sets[1].is_some() => 1,
             _ => return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &available)),
         };
         self.net = self.sets[idx].clone().ok_or_else(|| {
-            ModelError::Error(format!(
-                "weights: resources/{NOISY_WEIGHTS_FILE} missing"
-            ))
+            ModelError::Error(format!("weights: resources/{NOISY_WEIGHTS_FILE} missing"))
         })?;
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
@@ -412,7 +408,10 @@ mod tests {
         predictor_common::testing::check_refuses_chain::<LstmStream>(
             Some(&resources()),
             &[],
-            &predictor_common::InputChain { eq21: false, ..noisy },
+            &predictor_common::InputChain {
+                eq21: false,
+                ..noisy
+            },
         );
     }
 

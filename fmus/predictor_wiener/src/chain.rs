@@ -34,7 +34,10 @@ pub fn eq21_taps(omega_n: f64, dt_s: f64) -> Vec<f64> {
             phi[0][0] * x[0] + phi[0][1] * x[1],
             phi[1][0] * x[0] + phi[1][1] * x[1],
         ];
-        if taps.len() > 3 && x[0].abs() < TAP_TOLERANCE * peak && x[1].abs() * dt_s < TAP_TOLERANCE * peak {
+        if taps.len() > 3
+            && x[0].abs() < TAP_TOLERANCE * peak
+            && x[1].abs() * dt_s < TAP_TOLERANCE * peak
+        {
             break;
         }
     }
@@ -126,12 +129,20 @@ mod tests {
     fn taps_reproduce_the_sensor_lowpass() {
         let (wn, dt) = (0.8, 0.1);
         let taps = eq21_taps(wn, dt);
-        let y: Vec<f64> = (0..600).map(|k| ((k as f64) * 0.37).sin() + 0.1 * (k % 7) as f64).collect();
+        let y: Vec<f64> = (0..600)
+            .map(|k| ((k as f64) * 0.37).sin() + 0.1 * (k % 7) as f64)
+            .collect();
         let mut lp = LowPass::default();
         for k in 1..y.len() {
             lp = lp.advanced(wn, y[k - 1], dt);
-            let conv: f64 = (0..=k).map(|j| taps.get(j).copied().unwrap_or(0.0) * y[k - j]).sum();
-            assert!((lp.output() - conv).abs() < 1e-9, "k {k}: {} vs {conv}", lp.output());
+            let conv: f64 = (0..=k)
+                .map(|j| taps.get(j).copied().unwrap_or(0.0) * y[k - j])
+                .sum();
+            assert!(
+                (lp.output() - conv).abs() < 1e-9,
+                "k {k}: {} vs {conv}",
+                lp.output()
+            );
         }
         // DC gain 1.
         assert!((taps.iter().sum::<f64>() - 1.0).abs() < 1e-9);

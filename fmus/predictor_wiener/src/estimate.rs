@@ -98,7 +98,11 @@ pub fn estimate_spectrum(
                 cr *= lim / m;
                 ci *= lim / m;
             }
-            [(hh / d_omega_bin, 0.0), (cr / d_omega_bin, ci / d_omega_bin), (pp / d_omega_bin, 0.0)]
+            [
+                (hh / d_omega_bin, 0.0),
+                (cr / d_omega_bin, ci / d_omega_bin),
+                (pp / d_omega_bin, 0.0),
+            ]
         })
         .collect();
     let n_fine = (OMEGA_MAX / D_OMEGA).ceil() as usize;
@@ -150,7 +154,10 @@ mod tests {
         for (a, b) in [(0, 0), (1, 1), (0, 1)] {
             let (e, t) = (est.cov(a, b, 0.0), truth.cov(a, b, 0.0));
             let scale = (truth.cov(a, a, 0.0) * truth.cov(b, b, 0.0)).sqrt();
-            assert!((e - t).abs() < 0.1 * scale, "{a}{b}: estimate {e} vs true {t}");
+            assert!(
+                (e - t).abs() < 0.1 * scale,
+                "{a}{b}: estimate {e} vs true {t}"
+            );
         }
     }
 }

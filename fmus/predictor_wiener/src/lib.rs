@@ -487,11 +487,9 @@ impl Predictor for Wiener {
         self.source = match spectrum {
             x if x == 0.0 => SpectrumSource::Preset,
             x if x == 1.0 => SpectrumSource::Estimated,
-            x => {
-                return Err(ModelError::Error(format!(
-                    "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
-                )))
-            }
+            x => return Err(ModelError::Error(format!(
+                "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
+            ))),
         };
         self.n = n;
         self.chain = cfg.chain;
@@ -528,12 +526,13 @@ impl Predictor for Wiener {
         if self.source == SpectrumSource::Estimated
             && (self.weights.is_none() || self.since_fit >= self.refit_every)
         {
-            let rs = estimate::estimate_spectrum(window, self.dt_s, &self.chain).ok_or_else(|| {
-                ModelError::Error(format!(
-                    "predictor_wiener: spectrum estimate needs at least 256 samples, has {}",
-                    window.len()
-                ))
-            })?;
+            let rs =
+                estimate::estimate_spectrum(window, self.dt_s, &self.chain).ok_or_else(|| {
+                    ModelError::Error(format!(
+                        "predictor_wiener: spectrum estimate needs at least 256 samples, has {}",
+                        window.len()
+                    ))
+                })?;
             self.fit(&rs)?;
         }
         let w = self

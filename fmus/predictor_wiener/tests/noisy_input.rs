@@ -10,7 +10,12 @@ use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
 
-fn rmse<P: Predictor>(chain: &InputChain, inputs: &[[f64; 2]], truth: &[[f64; 2]], h: f64) -> [f64; 2] {
+fn rmse<P: Predictor>(
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h: f64,
+) -> [f64; 2] {
     let (mut m, _) = instantiate::<P>(None, h, &chain_settings(chain)).unwrap();
     let k = (h / 0.1f64).round() as usize;
     let (mut se, mut n) = ([0.0; 2], 0.0);
@@ -28,23 +33,53 @@ fn rmse<P: Predictor>(chain: &InputChain, inputs: &[[f64; 2]], truth: &[[f64; 2]
 
 #[test]
 fn beats_persistence_and_matches_its_theory_on_noisy_input() {
-    let sea = SeaState { hs_m: 3.0, tp_s: 12.0, gamma: 3.3 };
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
     let rao = RaoTable::embedded_default();
     let s = generate(&sea, &rao, 9002, 1500.0, 0.1);
-    let truth: Vec<[f64; 2]> = s.heave_m.iter().zip(&s.pitch_rad).map(|(a, b)| [*a, *b]).collect();
+    let truth: Vec<[f64; 2]> = s
+        .heave_m
+        .iter()
+        .zip(&s.pitch_rad)
+        .map(|(a, b)| [*a, *b])
+        .collect();
     let rs = ResponseSpectrum::new(&sea, &rao);
     for eq21 in [false, true] {
-        let chain = InputChain { noise_std: [0.063, 0.00239], eq21, omega_n: 0.8 };
+        let chain = InputChain {
+            noise_std: [0.063, 0.00239],
+            eq21,
+            omega_n: 0.8,
+        };
         let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 78);
         let h = 2.0;
         let wie = rmse::<Wiener>(&chain, &inputs, &truth, h);
         let clean_weights = rmse::<Wiener>(&InputChain::CLEAN, &inputs, &truth, h);
         let per = rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h);
-        let theory = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true).unwrap().error_std;
+        let theory = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true)
+            .unwrap()
+            .error_std;
         for a in 0..2 {
-            assert!(wie[a] < 0.3 * per[a], "eq21 {eq21} ch {a}: {} vs persistence {}", wie[a], per[a]);
-            assert!((wie[a] / theory[a] - 1.0).abs() < 0.15, "eq21 {eq21} ch {a}: empirical {} vs theory {}", wie[a], theory[a]);
-            assert!(wie[a] < 0.5 * clean_weights[a], "eq21 {eq21} ch {a}: {} vs clean-input weights {}", wie[a], clean_weights[a]);
+            assert!(
+                wie[a] < 0.3 * per[a],
+                "eq21 {eq21} ch {a}: {} vs persistence {}",
+                wie[a],
+                per[a]
+            );
+            assert!(
+                (wie[a] / theory[a] - 1.0).abs() < 0.15,
+                "eq21 {eq21} ch {a}: empirical {} vs theory {}",
+                wie[a],
+                theory[a]
+            );
+            assert!(
+                wie[a] < 0.5 * clean_weights[a],
+                "eq21 {eq21} ch {a}: {} vs clean-input weights {}",
+                wie[a],
+                clean_weights[a]
+            );
         }
     }
 }
