@@ -33,6 +33,10 @@ pub enum Variant {
     NoisyWiener,
     /// `predictor_lstm_stream.ssd`: as `Noisy` with the streaming LSTM predictor.
     NoisyLstmStream,
+    /// `predictor_kalman.ssd`: as `Noisy` with the Kalman predictor.
+    NoisyKalman,
+    /// `noise_free_kalman.ssd`: as `NoiseFree` with the Kalman predictor.
+    NoiseFreeKalman,
     /// `prediction_lstm.ssd`: barge → LSTM predictor only (clean input, 0.1 s base step).
     PredLstm,
     /// `prediction_ar.ssd`: barge → AR predictor only.
@@ -43,7 +47,7 @@ pub enum Variant {
 
 impl Variant {
     /// All variants, in a fixed order.
-    pub const ALL: [Variant; 10] = [
+    pub const ALL: [Variant; 12] = [
         Variant::Oracle,
         Variant::NoiseFree,
         Variant::NoPredictionNoisy,
@@ -51,6 +55,8 @@ impl Variant {
         Variant::NoisyAr,
         Variant::NoisyWiener,
         Variant::NoisyLstmStream,
+        Variant::NoisyKalman,
+        Variant::NoiseFreeKalman,
         Variant::PredLstm,
         Variant::PredAr,
         Variant::PredWiener,
@@ -65,6 +71,8 @@ impl Variant {
             Variant::NoisyAr => "predictor_ar.ssd",
             Variant::NoisyWiener => "predictor_wiener.ssd",
             Variant::NoisyLstmStream => "predictor_lstm_stream.ssd",
+            Variant::NoisyKalman => "predictor_kalman.ssd",
+            Variant::NoiseFreeKalman => "noise_free_kalman.ssd",
             Variant::PredLstm => "prediction_lstm.ssd",
             Variant::PredAr => "prediction_ar.ssd",
             Variant::PredWiener => "prediction_wiener.ssd",
@@ -80,6 +88,8 @@ impl Variant {
             Variant::NoisyAr => "ar_noisy",
             Variant::NoisyWiener => "wiener_noisy",
             Variant::NoisyLstmStream => "lstm_stream_noisy",
+            Variant::NoisyKalman => "kalman_noisy",
+            Variant::NoiseFreeKalman => "kalman_noise_free",
             Variant::PredLstm => "pred_lstm",
             Variant::PredAr => "pred_ar",
             Variant::PredWiener => "pred_wiener",
@@ -98,6 +108,7 @@ impl Variant {
                 | Variant::NoisyAr
                 | Variant::NoisyWiener
                 | Variant::NoisyLstmStream
+                | Variant::NoisyKalman
         )
     }
     /// A prediction-only system (no cylinders, slings or wreck)?
@@ -114,6 +125,7 @@ impl Variant {
             Variant::NoisyAr | Variant::PredAr => Some("AR"),
             Variant::NoisyWiener | Variant::PredWiener => Some("Wiener"),
             Variant::NoisyLstmStream => Some("LSTM (streaming)"),
+            Variant::NoisyKalman | Variant::NoiseFreeKalman => Some("Kalman"),
             Variant::Oracle | Variant::NoPredictionNoisy => None,
         }
     }
@@ -266,6 +278,10 @@ pub struct Plan {
     pub wiener_windows_s: Vec<f64>,
     /// Beyond the paper: sensor noise scale factors (× the sensor FMU's default noise).
     pub noise_scales: Vec<f64>,
+    /// Horizons of the Kalman predictor without noise (group `own`) [s].
+    pub own_horizons_s: Vec<f64>,
+    /// Horizons of the shaped noise-aware predictors (group `shaping`) [s].
+    pub shaping_horizons_s: Vec<f64>,
     /// All nine sea states × these seeds (empty = the test sea only).
     pub seas_seeds: Vec<i64>,
 }
@@ -286,6 +302,8 @@ impl Plan {
             lstm_prediction_horizons_s: vec![0.5, 1.0, 2.0, 3.0, 4.0, 5.0],
             wiener_windows_s: vec![10.0, 15.0, 20.0, 25.0, 30.0],
             noise_scales: vec![0.0, 0.5, 1.0, 2.0],
+            own_horizons_s: vec![0.4, 0.5, 0.6, 0.7, 0.8],
+            shaping_horizons_s: vec![0.9, 1.2, 1.4, 1.6],
             seas_seeds: Vec::new(),
         }
     }
@@ -320,7 +338,7 @@ pub fn beyond_cases(plan: &Plan, var: Variant, horizon_s: f64) -> Vec<CaseSpec> 
             .set("sensor.noise_pitch", SENSOR_NOISE.1 * k)
             .at(k);
             if var.has_predictor() {
-                c = c.set("predictor.horizon", horizon_s);
+                c = estimator_chain(c).set("predictor.horizon", horizon_s);
             }
             c
         })
@@ -337,6 +355,88 @@ pub fn best_kalman(results: &[crate::runner::CaseResult]) -> Option<(Variant, f6
         .filter(|(_, s)| s.is_finite())
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(r, _)| (r.spec.variant, r.spec.x.unwrap_or(0.0)))
+}
+
+/// Notch frequency of the loop-aware shaping [rad/s]: the wreck's sling-suspension resonance,
+/// the peak of the wreck-heave residual spectrum with an MSE-optimal predictor in the loop.
+pub const SHAPING_NOTCH_RAD_S: f64 = 1.29;
+/// Quality factor of the shaping notch.
+pub const SHAPING_NOTCH_Q: f64 = 3.0;
+/// Wider notches tried beside it (Kalman predictor).
+pub const SHAPING_NOTCH_Q_WIDE: f64 = 1.5;
+pub const SHAPING_NOTCH_Q_WIDEST: f64 = 1.0;
+
+/// The cases of the closed-loop predictor study (`loop_section`): without noise, the Kalman
+/// predictor on clean input (group `own`); with the paper's noise + Eq. 21, the noise-aware
+/// Kalman and Wiener predictors with the shaping notch (group `shaping`), at the loop horizons.
+pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
+    let d = &plan.durations;
+    let mut v = Vec::new();
+    for &h in &plan.own_horizons_s {
+        v.push(
+            CaseSpec::new(
+                format!("own_kalman_{}", fmt_x(h)),
+                "own",
+                format!("SAHC + Kalman {h} s (no noise)"),
+                Variant::NoiseFreeKalman,
+                Mode::Sahc,
+                d,
+                false,
+            )
+            .set("predictor.horizon", h)
+            .at(h),
+        );
+    }
+    for (var, qs) in [
+        (
+            Variant::NoisyKalman,
+            &[
+                SHAPING_NOTCH_Q,
+                SHAPING_NOTCH_Q_WIDE,
+                SHAPING_NOTCH_Q_WIDEST,
+            ][..],
+        ),
+        (Variant::NoisyWiener, &[SHAPING_NOTCH_Q][..]),
+    ] {
+        for &q in qs {
+            for &h in &plan.shaping_horizons_s {
+                let tag = if q == SHAPING_NOTCH_Q {
+                    String::new()
+                } else {
+                    format!("q{}_", fmt_x(q).trim_start_matches('p'))
+                };
+                v.push(
+                    CaseSpec::new(
+                        format!("shaping_{}_{tag}{}", var.key(), fmt_x(h)),
+                        "shaping",
+                        format!(
+                            "SAHC + {} {h} s + notch {SHAPING_NOTCH_RAD_S} rad/s Q {q} (noise, filter)",
+                            var.predictor().unwrap_or("?")
+                        ),
+                        var,
+                        Mode::Sahc,
+                        d,
+                        false,
+                    )
+                    .set("predictor.horizon", h)
+                    .set("predictor.notch_omega", SHAPING_NOTCH_RAD_S)
+                    .set("predictor.notch_q", q)
+                    .at(h),
+                );
+            }
+        }
+    }
+    v
+}
+
+/// A case whose predictor reads the sensor's Kalman estimator (`sensor.estimator` = 1): the
+/// estimator's output is a motion estimate, neither noisy samples nor the Eq. 21 low-pass, so
+/// the predictor's chain is declared clean (the contract has no term for an estimator's
+/// residual error; what it leaves shows in the case's result).
+fn estimator_chain(c: CaseSpec) -> CaseSpec {
+    c.set("predictor.noise_heave", 0.0)
+        .set("predictor.noise_pitch", 0.0)
+        .set("predictor.input_filter", 0)
 }
 
 fn fmt_x(x: f64) -> String {
@@ -424,6 +524,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
         (Variant::NoisyAr, "AR"),
         (Variant::NoisyWiener, "Wiener"),
         (Variant::NoisyLstmStream, "streaming LSTM"),
+        (Variant::NoisyKalman, "Kalman"),
     ] {
         v.push(
             CaseSpec::new(
@@ -456,11 +557,18 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
         );
     }
     // Fig. 15 prediction-time sweep, every predictor; and the estimators
-    for var in [Variant::Noisy, Variant::NoisyAr, Variant::NoisyWiener] {
-        let hs = if var == Variant::Noisy {
-            &plan.horizons_s
-        } else {
-            &plan.swap_horizons_s
+    for var in [
+        Variant::Noisy,
+        Variant::NoisyAr,
+        Variant::NoisyWiener,
+        Variant::NoisyKalman,
+    ] {
+        // The noise-aware predictors undo the Eq. 21 lag themselves: they predict the true
+        // motion, so their loop optimum lies near the oracle's best lead.
+        let hs = match var {
+            Variant::Noisy => &plan.horizons_s,
+            Variant::NoisyWiener | Variant::NoisyKalman => &plan.kalman_horizons_s,
+            _ => &plan.swap_horizons_s,
         };
         for &h in hs {
             v.push(
@@ -499,7 +607,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             };
             for &h in hs {
                 v.push(
-                    CaseSpec::new(
+                    estimator_chain(CaseSpec::new(
                         format!("estimator{e}_{}_{}", var.key(), fmt_x(h)),
                         "estimator",
                         format!("{} {h} s, estimator {e}", var.key()),
@@ -507,7 +615,7 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
                         Mode::Sahc,
                         d,
                         false,
-                    )
+                    ))
                     .set("sensor.estimator", e)
                     .set("predictor.horizon", h)
                     .at(h),
@@ -515,6 +623,8 @@ pub fn cases(plan: &Plan) -> Vec<CaseSpec> {
             }
         }
     }
+    // Loop-aware shaping and the project's own predictor in the loop (`loop_section`)
+    v.extend(loop_cases(plan));
     // Figs. 9 and 11: prediction only, clean input, the sweep length (series kept for Fig. 11)
     for var in [Variant::PredLstm, Variant::PredAr, Variant::PredWiener] {
         let hs = if var == Variant::PredLstm {

@@ -12,6 +12,7 @@
 
 pub mod cases;
 pub mod cluster;
+pub mod loop_section;
 pub mod metrics;
 pub mod observer;
 pub mod paper_values;

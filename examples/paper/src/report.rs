@@ -90,7 +90,7 @@ fn predictor_name(s: &CaseSpec) -> String {
         .find(|(k, _)| k == "predictor.window")
         .map(|(_, v)| format!(", window {v} s"))
         .unwrap_or_default();
-    let input = if s.variant.prediction_only() || s.variant == Variant::NoiseFree {
+    let input = if s.variant.prediction_only() || !s.variant.has_sensor() {
         "clean input"
     } else if s
         .sets
@@ -759,7 +759,7 @@ pub fn write_all(
             .iter()
             .any(|(k, v)| k == "sensor.estimator" && v == "1")
     }
-    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 7] = [
+    let groups: [(&str, &str, Option<Variant>, fn(&CaseSpec) -> bool); 8] = [
         (
             "LSTM, Eq. 21 filter",
             "horizon_sweep",
@@ -782,6 +782,12 @@ pub fn write_all(
             "LSTM (streaming), Eq. 21 filter",
             "horizon_sweep",
             Some(Variant::NoisyLstmStream),
+            |_| true,
+        ),
+        (
+            "Kalman, Eq. 21 filter",
+            "horizon_sweep",
+            Some(Variant::NoisyKalman),
             |_| true,
         ),
         (
@@ -1288,6 +1294,7 @@ pub fn write_all(
     let _ = writeln!(md);
     std_table(&mut md, &idx, results, &swap);
     beyond_section(&mut md, &idx, results, &best_h, &f12, &perr);
+    crate::loop_section::write(&mut md, out, results)?;
     let _ = writeln!(md, "## Predictions (Figs. 9 and 11: `fig9_prediction_nrmse.svg/.csv`, `fig11_rolling_predictions.svg/.csv`)\n");
     let _ = writeln!(md, "nRMSE = RMSE(prediction(t) − truth(t + horizon)) / STD(truth), after the warm-up, from the predictor FMUs' outputs in the master runs (noisy rows include the filter's error: they are measured against the clean motion). The paper's Fig. 9 varies the LSTM input length (10–30 s); that needs one network trained per input length, which the predictor crates do not ship, so the input-size comparison is made with the Wiener predictor's `window` parameter (10–30 s), set by the scenario (`fig9w_*`); the LSTM, AR and Wiener rows with clean input come from the prediction-only systems `prediction_{{lstm,ar,wiener}}.ssd` (barge → predictor, 0.1 s step, the sweep length). Fig. 11 (`fig11_rolling_predictions`) shows the LSTM at 0.5, 2 and 5 s (the Wiener predictor if the LSTM failed).\n");
     let _ = writeln!(

@@ -28,6 +28,7 @@
 pub mod contract;
 pub mod history;
 pub mod restore;
+pub mod shaping;
 pub mod testing;
 pub mod weights;
 
