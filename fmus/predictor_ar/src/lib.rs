@@ -65,6 +65,11 @@ impl Predictor for Ar {
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        // The coefficients model the clean motion; iterated on noisy or filtered samples they
+        // predict the noise and the filter's lag (predictor_kalman carries both).
+        if !cfg.chain.is_clean() {
+            return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &["clean"]));
+        }
         if (cfg.sample_period_s - self.coef.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the AR coefficients were fitted at {} s, found {} s",

@@ -20,10 +20,100 @@ pub mod vr {
     pub const HEAVE_PRED: u32 = 4;
     /// Output: predicted pitch [rad].
     pub const PITCH_PRED: u32 = 5;
+    /// Parameter: std of the white measurement noise on `heave`, per sample [m].
+    pub const NOISE_HEAVE: u32 = 6;
+    /// Parameter: std of the white measurement noise on `pitch`, per sample [rad].
+    pub const NOISE_PITCH: u32 = 7;
+    /// Parameter: natural frequency of the Eq. 21 low-pass [rad/s].
+    pub const OMEGA_N: u32 = 8;
     /// First value reference of the predictor-specific Real parameters.
-    pub const FIRST_EXTRA: u32 = 6;
+    pub const FIRST_EXTRA: u32 = 9;
+    /// Integer parameter: 0 = the inputs are the measurement samples, 1 = they passed Eq. 21.
+    pub const INPUT_FILTER: u32 = 0;
     /// Boolean output: enough history held.
     pub const READY: u32 = 0;
+}
+
+/// Default Eq. 21 natural frequency [rad/s] (paper Sect. 4.3).
+pub const DEFAULT_OMEGA_N: f64 = 0.8;
+
+/// What the predictor's inputs are: the contract parameters `noise_heave`, `noise_pitch`,
+/// `input_filter` and `omega_n`. The inputs are u = F(x + n): x the true motion, n white noise of
+/// std `noise_std` per sample, F the Eq. 21 low-pass (ωn = `omega_n`) when `eq21`, else identity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InputChain {
+    /// Std of the white measurement noise per sample, `[heave m, pitch rad]`; 0 = clean.
+    pub noise_std: [f64; 2],
+    /// The inputs passed the Eq. 21 low-pass (`input_filter` = 1).
+    pub eq21: bool,
+    /// Natural frequency of the Eq. 21 filter [rad/s] (used when `eq21`).
+    pub omega_n: f64,
+}
+
+impl Default for InputChain {
+    fn default() -> Self {
+        InputChain::CLEAN
+    }
+}
+
+impl InputChain {
+    /// Clean, unfiltered samples of the true motion (the contract's default).
+    pub const CLEAN: InputChain = InputChain {
+        noise_std: [0.0, 0.0],
+        eq21: false,
+        omega_n: DEFAULT_OMEGA_N,
+    };
+    /// True when the inputs are noise-free.
+    pub fn is_noise_free(&self) -> bool {
+        self.noise_std == [0.0, 0.0]
+    }
+    /// True for noise-free, unfiltered inputs.
+    pub fn is_clean(&self) -> bool {
+        self.is_noise_free() && !self.eq21
+    }
+    /// Name of the chain's kind: `clean`, `noisy`, `noisy_eq21` or `clean_eq21` (weight sets
+    /// and coefficient sets are named after it).
+    pub fn tag(&self) -> &'static str {
+        match (self.is_noise_free(), self.eq21) {
+            (true, false) => "clean",
+            (false, false) => "noisy",
+            (false, true) => "noisy_eq21",
+            (true, true) => "clean_eq21",
+        }
+    }
+    /// The contract parameters that declare this chain, with their values (for messages).
+    pub fn describe(&self) -> String {
+        format!(
+            "noise_heave {} m, noise_pitch {} rad, input_filter {}{}",
+            self.noise_std[0],
+            self.noise_std[1],
+            self.eq21 as i32,
+            if self.eq21 {
+                format!(", omega_n {} rad/s", self.omega_n)
+            } else {
+                String::new()
+            }
+        )
+    }
+    /// The refusal of a predictor that has no model for this chain: names the parameters that
+    /// declare it and the chains `available`.
+    pub fn refusal(&self, model: &str, available: &[&str]) -> ModelError {
+        let params = match (self.is_noise_free(), self.eq21) {
+            (false, true) => "noise_heave/noise_pitch/input_filter",
+            (false, false) => "noise_heave/noise_pitch",
+            _ => "input_filter",
+        };
+        ModelError::Error(format!(
+            "{params}: {model} has no model for {} input ({}); it has: {}",
+            self.tag(),
+            self.describe(),
+            if available.is_empty() {
+                "none".to_string()
+            } else {
+                available.join(", ")
+            }
+        ))
+    }
 }
 
 /// Largest horizon the contract allows [s].
@@ -52,6 +142,8 @@ pub struct Config {
     pub horizon_s: f64,
     /// Sampling period [s], validated > 0.
     pub sample_period_s: f64,
+    /// What the inputs are (noise, Eq. 21 filter), validated.
+    pub chain: InputChain,
     /// Values of [`Predictor::extra_parameters`], in declaration order.
     pub extra: Vec<f64>,
 }
@@ -144,6 +236,50 @@ pub fn describe<P: Predictor>() -> ModelDescription {
     .start(0.0)
     .depends_on(&[])
     .describe("Predicted pitch at t_s + horizon (last sample while ready is false)");
+    b.real(
+        vr::NOISE_HEAVE,
+        "noise_heave",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .unit("m")
+    .start(0.0)
+    .min(0.0)
+    .max(100.0)
+    .describe("Std of the white measurement noise on the heave samples (0 = clean); bind the sensor's value");
+    b.real(
+        vr::NOISE_PITCH,
+        "noise_pitch",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .unit("rad")
+    .display_unit("deg")
+    .start(0.0)
+    .min(0.0)
+    .max(1.0)
+    .describe("Std of the white measurement noise on the pitch samples (0 = clean); bind the sensor's value");
+    b.real(
+        vr::OMEGA_N,
+        "omega_n",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .unit("rad/s")
+    .start(DEFAULT_OMEGA_N)
+    .min(1e-3)
+    .max(1e3)
+    .describe("Natural frequency of the Eq. 21 low-pass the inputs passed (used when input_filter = 1)");
+    b.integer(
+        vr::INPUT_FILTER,
+        "input_filter",
+        Causality::Parameter,
+        Variability::Fixed,
+    )
+    .start_int(0)
+    .min(0.0)
+    .max(1.0)
+    .describe("0: the inputs are the (noisy) measurement samples; 1: they passed the Eq. 21 low-pass");
     for (i, p) in P::extra_parameters().iter().enumerate() {
         let v = b
             .real(
@@ -220,12 +356,44 @@ fn validate(values: &Values, n_extra: usize) -> Result<Config, ModelError> {
             "sample_period: expected a finite value >= 0.001 s, found {sample_period_s}"
         )));
     }
+    let noise_heave = values.real(vr::NOISE_HEAVE);
+    if !(noise_heave.is_finite() && (0.0..=100.0).contains(&noise_heave)) {
+        return Err(ModelError::Error(format!(
+            "noise_heave: expected 0..=100 m, found {noise_heave}"
+        )));
+    }
+    let noise_pitch = values.real(vr::NOISE_PITCH);
+    if !(noise_pitch.is_finite() && (0.0..=1.0).contains(&noise_pitch)) {
+        return Err(ModelError::Error(format!(
+            "noise_pitch: expected 0..=1 rad, found {noise_pitch}"
+        )));
+    }
+    let omega_n = values.real(vr::OMEGA_N);
+    if !(omega_n.is_finite() && (1e-3..=1e3).contains(&omega_n)) {
+        return Err(ModelError::Error(format!(
+            "omega_n: expected 0.001..=1000 rad/s, found {omega_n}"
+        )));
+    }
+    let eq21 = match values.integer(vr::INPUT_FILTER) {
+        0 => false,
+        1 => true,
+        f => {
+            return Err(ModelError::Error(format!(
+                "input_filter: expected 0 (measurement samples) or 1 (Eq. 21 low-pass), found {f}"
+            )))
+        }
+    };
     let extra = (0..n_extra)
         .map(|i| values.real(vr::FIRST_EXTRA + i as u32))
         .collect();
     Ok(Config {
         horizon_s,
         sample_period_s,
+        chain: InputChain {
+            noise_std: [noise_heave, noise_pitch],
+            eq21,
+            omega_n,
+        },
         extra,
     })
 }
@@ -280,10 +448,12 @@ impl<P: Predictor> Model for PredictorFmu<P> {
             LogLevel::Ok,
             "logEvents",
             &format!(
-                "{}: horizon {} s, sample_period {} s, {} samples of history",
+                "{}: horizon {} s, sample_period {} s, {} input ({}), {} samples of history",
                 P::MODEL_IDENTIFIER,
                 cfg.horizon_s,
                 cfg.sample_period_s,
+                cfg.chain.tag(),
+                cfg.chain.describe(),
                 self.predictor.history_len()
             ),
         );

@@ -1,7 +1,7 @@
 //! The contract test every predictor FMU runs (`predictor_common::testing::check_contract`).
 //! Test support only: it asserts (panics) on a violation, and is never reachable from the ABI.
 
-use crate::contract::{vr, Predictor, PredictorFmu};
+use crate::contract::{vr, InputChain, Predictor, PredictorFmu};
 use fmi2_export::{InstantiateContext, Model, ModelError, NoLog, Values};
 use modeldesc::{Causality, VarKind};
 use std::path::Path;
@@ -13,7 +13,56 @@ pub fn test_motion(t: f64) -> [f64; 2] {
     [h, p]
 }
 
-/// Instantiate `P` with `resource_dir`, set `horizon`, and return the model and its values.
+/// Parameter settings declaring `chain`, as `extra` pairs for [`instantiate`] (the Integer
+/// `input_filter` through [`INPUT_FILTER_MARKER`]).
+pub fn chain_settings(chain: &InputChain) -> Vec<(u32, f64)> {
+    vec![
+        (vr::NOISE_HEAVE, chain.noise_std[0]),
+        (vr::NOISE_PITCH, chain.noise_std[1]),
+        (vr::OMEGA_N, chain.omega_n),
+        (INPUT_FILTER_MARKER, chain.eq21 as i32 as f64),
+    ]
+}
+
+/// In the `extra` list of [`instantiate`], this pseudo value reference sets the Integer
+/// `input_filter` (Real value references never reach it).
+pub const INPUT_FILTER_MARKER: u32 = u32::MAX;
+
+fn with_filter(extra: &[(u32, f64)], filter: i32) -> Vec<(u32, f64)> {
+    let mut v = extra.to_vec();
+    v.push((INPUT_FILTER_MARKER, filter as f64));
+    v
+}
+
+/// Assert that `P` refuses `chain` at exit_initialization with an error naming one of the
+/// contract parameters that declare it.
+pub fn check_refuses_chain<P: Predictor>(
+    resource_dir: Option<&Path>,
+    extra: &[(u32, f64)],
+    chain: &InputChain,
+) {
+    let mut e = extra.to_vec();
+    e.extend(chain_settings(chain));
+    match instantiate::<P>(resource_dir, 1.0, &e) {
+        Err(ModelError::Error(msg)) => assert!(
+            ["noise_heave", "noise_pitch", "input_filter"]
+                .iter()
+                .any(|p| msg.contains(p)),
+            "refusal of {} names no contract parameter: {msg}",
+            chain.tag()
+        ),
+        other => panic!(
+            "{} accepted a {} chain: {:?}",
+            P::MODEL_IDENTIFIER,
+            chain.tag(),
+            other.map(|_| ())
+        ),
+    }
+}
+
+/// Instantiate `P` with `resource_dir`, set `horizon` and the `extra` Real parameters (the
+/// pseudo reference [`INPUT_FILTER_MARKER`] sets `input_filter`), and return the model and its
+/// values after exit_initialization.
 pub fn instantiate<P: Predictor>(
     resource_dir: Option<&Path>,
     horizon_s: f64,
@@ -28,7 +77,11 @@ pub fn instantiate<P: Predictor>(
     let mut m = PredictorFmu::<P>::instantiate(&ctx, &mut values, &mut NoLog)?;
     values.set_real(vr::HORIZON, horizon_s);
     for (r, v) in extra {
-        values.set_real(*r, *v);
+        if *r == INPUT_FILTER_MARKER {
+            values.set_integer(vr::INPUT_FILTER, *v as i32);
+        } else {
+            values.set_real(*r, *v);
+        }
     }
     let x0 = test_motion(0.0);
     values.set_real(vr::HEAVE, x0[0]);
@@ -53,6 +106,9 @@ pub fn check_contract<P: Predictor>(resource_dir: Option<&Path>, extra: &[(u32, 
         ),
         ("heave_pred", vr::HEAVE_PRED, Causality::Output, "m"),
         ("pitch_pred", vr::PITCH_PRED, Causality::Output, "rad"),
+        ("noise_heave", vr::NOISE_HEAVE, Causality::Parameter, "m"),
+        ("noise_pitch", vr::NOISE_PITCH, Causality::Parameter, "rad"),
+        ("omega_n", vr::OMEGA_N, Causality::Parameter, "rad/s"),
     ];
     for (name, r, c, unit) in expect {
         let v = md
@@ -78,6 +134,22 @@ pub fn check_contract<P: Predictor>(resource_dir: Option<&Path>, extra: &[(u32, 
         .expect("ready missing");
     assert!(matches!(ready.kind, VarKind::Boolean { .. }) && ready.value_reference == vr::READY);
     assert_eq!(ready.dependencies, Some(vec![]));
+    let filter = md
+        .variables
+        .iter()
+        .find(|v| v.name == "input_filter")
+        .expect("input_filter missing");
+    assert!(
+        matches!(filter.kind, VarKind::Integer { .. })
+            && filter.value_reference == vr::INPUT_FILTER
+            && filter.causality == Causality::Parameter
+    );
+
+    // 1b. An input_filter other than 0/1 is an error naming it.
+    match instantiate::<P>(resource_dir, 1.0, &with_filter(extra, 2)) {
+        Err(ModelError::Error(msg)) => assert!(msg.contains("input_filter"), "{msg}"),
+        other => panic!("input_filter 2 accepted: {:?}", other.map(|_| ())),
+    }
 
     // 2. Ready flag, pass-through, sample_period at a 5 ms communication step.
     let (mut m, mut v) = instantiate::<P>(resource_dir, 2.0, extra).expect("instantiate");

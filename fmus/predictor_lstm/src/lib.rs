@@ -58,6 +58,10 @@ impl Predictor for Lstm {
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
+        // The shipped weights were trained on clean inputs: never used on another chain.
+        if !cfg.chain.is_clean() {
+            return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &["clean"]));
+        }
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the LSTM was trained at {} s, found {} s",

@@ -108,18 +108,31 @@ impl Predictor for LstmStream {
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
         let w = cfg.extra.first().copied().unwrap_or(0.0);
-        let idx = if w == 0.0 {
-            0
-        } else if w == 1.0 {
-            1
-        } else {
+        if w != 0.0 && w != 1.0 {
             return Err(ModelError::Error(format!(
                 "weights: expected 0 (clean-trained) or 1 (noisy-trained), found {w}"
             )));
+        }
+        // The input chain chooses the set: clean -> set 0, noisy + Eq. 21 -> set 1 (when
+        // shipped); `weights` = 1 on a clean chain is a contradiction; any other chain refuses.
+        let mut available = vec!["clean"];
+        if self.sets[1].is_some() {
+            available.push("noisy_eq21");
+        }
+        let idx = match cfg.chain.tag() {
+            "clean" if w == 0.0 => 0,
+            "clean" => {
+                return Err(ModelError::Error(format!(
+                    "weights: 1 selects the noisy-trained set, but the inputs are declared clean ({})",
+                    cfg.chain.describe()
+                )))
+            }
+            "noisy_eq21" if self.sets[1].is_some() => 1,
+            _ => return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &available)),
         };
         self.net = self.sets[idx].clone().ok_or_else(|| {
             ModelError::Error(format!(
-                "weights: 1 selects resources/{NOISY_WEIGHTS_FILE}, which this FMU does not have"
+                "weights: resources/{NOISY_WEIGHTS_FILE} missing"
             ))
         })?;
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
@@ -353,16 +366,25 @@ mod tests {
         }
     }
 
-    /// `weights` = 1 selects the noisy-trained set (different predictions), 0.5 is an error
-    /// naming the parameter.
+    /// The noisy + Eq. 21 chain selects the noisy-trained set (different predictions), clean
+    /// the clean one; `weights` 0.5 is an error naming the parameter.
     #[test]
-    fn weights_parameter_selects_the_set() {
+    fn input_chain_selects_the_set() {
         let w = vr::FIRST_EXTRA;
+        let noisy = predictor_common::InputChain {
+            noise_std: [0.063, 0.00239],
+            eq21: true,
+            omega_n: 0.8,
+        };
         let run = |sel: f64| {
+            let mut extra = vec![(w, sel)];
+            if sel == 1.0 {
+                extra.extend(predictor_common::testing::chain_settings(&noisy));
+            }
             let (mut m, mut v) = predictor_common::testing::instantiate::<LstmStream>(
                 Some(&resources()),
                 2.0,
-                &[(w, sel)],
+                &extra,
             )
             .unwrap();
             for k in 0..300 {
@@ -386,6 +408,12 @@ mod tests {
             Err(ModelError::Error(m)) => assert!(m.contains("weights"), "{m}"),
             other => panic!("accepted: {:?}", other.map(|_| ())),
         }
+        // Raw noisy samples: no set was trained for them.
+        predictor_common::testing::check_refuses_chain::<LstmStream>(
+            Some(&resources()),
+            &[],
+            &predictor_common::InputChain { eq21: false, ..noisy },
+        );
     }
 
     #[test]
