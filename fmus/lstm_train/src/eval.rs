@@ -16,7 +16,7 @@
 //! white noise 0.2 × the test-sea std and the Eq. 21 low-pass, noise seed 2000 — a stream used by
 //! no training record), always scored against the clean signal. The predictors were trained /
 //! fitted on clean data unless a noisy-trained LSTM file is present
-//! (`fmus/predictor_lstm/resources/lstm_noisy.safetensors`, then listed as `lstm_noisy`).
+//! (`fmus/predictor_lstm/resources/lstm_noisy_eq21.safetensors`, then listed as `lstm_noisy_eq21`).
 //!
 //! Outputs of [`run`] in the output folder:
 //! * `nrmse_clean.csv`, `nrmse_noisy.csv` (+ `.svg`): predictor × horizon;
@@ -399,7 +399,7 @@ pub fn stream_weights(root: &Path) -> PathBuf {
 /// The shipped predictors (those whose resources exist; `notes` says which are missing):
 /// persistence, AR (shipped coefficients), Wiener (test spectrum, 30 s window), windowed LSTM,
 /// noisy-trained windowed LSTM if present, streaming LSTM, noisy-trained streaming LSTM if
-/// present (`lstm_stream_noisy.safetensors`).
+/// present (`lstm_stream_noisy_eq21.safetensors`).
 pub fn shipped_predictors(
     root: &Path,
     notes: &mut Vec<String>,
@@ -412,7 +412,7 @@ pub fn shipped_predictors(
     v.push(Box::new(w));
     for (label, file) in [
         ("lstm", predictor_lstm::WEIGHTS_FILE),
-        ("lstm_noisy", "lstm_noisy.safetensors"),
+        ("lstm_noisy_eq21", "lstm_noisy_eq21.safetensors"),
     ] {
         let p = root.join("fmus/predictor_lstm/resources").join(file);
         match LstmNet::from_file(&p) {
@@ -425,7 +425,7 @@ pub fn shipped_predictors(
     }
     for (label, file) in [
         ("lstm_stream", predictor_lstm_stream::WEIGHTS_FILE),
-        ("lstm_stream_noisy", "lstm_stream_noisy.safetensors"),
+        ("lstm_stream_noisy_eq21", "lstm_stream_noisy_eq21.safetensors"),
     ] {
         let p = root.join("fmus/predictor_lstm_stream/resources").join(file);
         match StreamNet::from_file(&p) {

@@ -597,10 +597,15 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
     // trained on 1 thread (also the fastest on this shared 2-core machine).
     std::env::set_var("RAYON_NUM_THREADS", threads.to_string());
     let time_steps: Option<usize> = opt(args, "--time-steps").map(|s| s.parse()).transpose()?;
+    let chain = if cfg.noisy {
+        crate::seas::Chain::NoisyEq21
+    } else {
+        crate::seas::Chain::Clean
+    };
     let out = opt(args, "--out").map(PathBuf::from).unwrap_or_else(|| {
         workspace_root
             .join("fmus/predictor_lstm/resources")
-            .join(predictor_lstm::WEIGHTS_FILE)
+            .join(crate::bank::set_file("lstm", chain))
     });
     if let Some(f) = opt(args, "--eval") {
         // Evaluation only: the weights in FILE on the test sea (inputs noisy with --noisy).
@@ -652,7 +657,9 @@ pub fn run_cli(args: &[String], workspace_root: &Path) -> Result<()> {
         tr.iter().map(|s| s.label.as_str()).collect::<Vec<_>>().join("; "),
         if cfg.noisy { "; inputs noisy + low-pass filtered, targets clean" } else { "" }
     );
-    let (stored, bytes) = as_stored(&cnet.to_net(&cfg, scale, training)?)?;
+    let (stored, _) = as_stored(&cnet.to_net(&cfg, scale, training)?)?;
+    // The file declares the chain it was trained for (the FMU selects sets by it).
+    let bytes = crate::bank::windowed_bytes(&stored, chain, safetensors::Dtype::F16)?;
     std::fs::write(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;
     println!(
         "wrote {} ({} bytes, F16); training {train_s:.1} s ({:.1} s/epoch)",

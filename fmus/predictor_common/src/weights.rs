@@ -223,3 +223,110 @@ mod tests {
         assert!(e.contains("truncated"), "{e}");
     }
 }
+
+/// The input chain a weight set was fitted for, from its metadata: `chain` (tag, see
+/// [`crate::InputChain::tag`]), `chain.noise_heave` [m], `chain.noise_pitch` [rad],
+/// `chain.input_filter` (0/1), `chain.omega_n` [rad/s]. A file without `chain` was fitted on
+/// clean inputs.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SetChain {
+    /// File the set was read from (for messages).
+    pub file: String,
+    pub chain: crate::InputChain,
+}
+
+/// Weight-set tags a network predictor may ship, in file order: `<stem>.safetensors` (clean),
+/// `<stem>_noisy.safetensors`, `<stem>_noisy_eq21.safetensors`.
+pub const SET_TAGS: [&str; 3] = ["clean", "noisy", "noisy_eq21"];
+
+/// A declared noise std is accepted by a noisy set fitted for σ when σ / 2 ≤ declared ≤ 2σ.
+pub const NOISE_FACTOR: f64 = 2.0;
+/// A declared ωn is accepted by an Eq. 21 set fitted for ωn₀ when |ωn − ωn₀| ≤ 1 % ωn₀.
+pub const OMEGA_N_TOLERANCE: f64 = 0.01;
+
+/// File name of the set `tag` of `stem`.
+pub fn set_file(stem: &str, tag: &str) -> String {
+    if tag == "clean" {
+        format!("{stem}.safetensors")
+    } else {
+        format!("{stem}_{tag}.safetensors")
+    }
+}
+
+impl WeightsFile<'_> {
+    /// The chain this set was fitted for (see [`SetChain`]).
+    pub fn chain(&self) -> Result<SetChain, WeightsError> {
+        let file = &self.file;
+        let tag = self.text("chain");
+        if tag.is_empty() {
+            return Ok(SetChain {
+                file: file.clone(),
+                chain: crate::InputChain::CLEAN,
+            });
+        }
+        let num = |key: &str| -> Result<f64, WeightsError> {
+            let v = self.text(key);
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(|| {
+                    WeightsError(format!(
+                        "{file}: metadata '{key}': expected a finite number >= 0, found {v:?}"
+                    ))
+                })
+        };
+        let chain = crate::InputChain {
+            noise_std: [num("chain.noise_heave")?, num("chain.noise_pitch")?],
+            eq21: num("chain.input_filter")? == 1.0,
+            omega_n: num("chain.omega_n")?,
+        };
+        if chain.tag() != tag {
+            return Err(WeightsError(format!(
+                "{file}: metadata 'chain' is {tag:?} but its noise/filter entries describe {:?}",
+                chain.tag()
+            )));
+        }
+        Ok(SetChain {
+            file: file.clone(),
+            chain,
+        })
+    }
+}
+
+/// The set of `sets` that `model` uses for the declared `chain`: the one with the same tag,
+/// and (noisy sets) a declared noise within [`NOISE_FACTOR`] of the fitted one per channel and
+/// (Eq. 21 sets) ωn within [`OMEGA_N_TOLERANCE`]. Otherwise the refusal, naming the contract
+/// parameter and what the shipped sets accept.
+pub fn select_set(
+    model: &str,
+    sets: &[SetChain],
+    chain: &crate::InputChain,
+) -> Result<usize, fmi2_export::ModelError> {
+    let tags: Vec<&str> = sets.iter().map(|s| s.chain.tag()).collect();
+    let Some(i) = tags.iter().position(|t| *t == chain.tag()) else {
+        return Err(chain.refusal(model, &tags));
+    };
+    let fitted = &sets[i].chain;
+    for (c, name, unit) in [(0, "noise_heave", "m"), (1, "noise_pitch", "rad")] {
+        let (d, f) = (chain.noise_std[c], fitted.noise_std[c]);
+        if f > 0.0 && !(d >= f / NOISE_FACTOR && d <= f * NOISE_FACTOR) {
+            return Err(fmi2_export::ModelError::Error(format!(
+                "{name}: {model}'s {} set ({}) was fitted for {f} {unit} and accepts {} .. {} {unit}, found {d} {unit}",
+                chain.tag(),
+                sets[i].file,
+                f / NOISE_FACTOR,
+                f * NOISE_FACTOR
+            )));
+        }
+    }
+    if chain.eq21 && (chain.omega_n - fitted.omega_n).abs() > OMEGA_N_TOLERANCE * fitted.omega_n {
+        return Err(fmi2_export::ModelError::Error(format!(
+            "omega_n: {model}'s {} set ({}) was fitted for the Eq. 21 filter at {} rad/s (±1 %), found {} rad/s",
+            chain.tag(),
+            sets[i].file,
+            fitted.omega_n,
+            chain.omega_n
+        )));
+    }
+    Ok(i)
+}

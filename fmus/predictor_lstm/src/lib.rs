@@ -8,9 +8,14 @@
 //! weights (`norm.scale`).
 //!
 //! The prediction at `horizon` interpolates linearly between the two output points bracketing
-//! it (point 0 = the current sample). Weights: `resources/lstm.safetensors`, trained by
-//! `cargo run -p lstm_train --release -- train` (see `fmus/PREDICTORS.md`); read with the
-//! `safetensors` crate, forward pass in [`net`] (no ML framework in the FMU).
+//! it (point 0 = the current sample). Weights: one set per input chain, chosen by the contract's
+//! `noise_heave`, `noise_pitch`, `input_filter` and `omega_n` at initialization:
+//! `resources/lstm.safetensors` (clean inputs, required), `lstm_noisy.safetensors` (raw noisy
+//! samples), `lstm_noisy_eq21.safetensors` (noisy samples through Eq. 21), each carrying the chain
+//! it was fitted for in its metadata; any other chain is refused naming the parameter
+//! (`predictor_common::weights::select_set`). Made by `cargo run -p lstm_train --release --
+//! fit-lstm` or `train` (see `fmus/PREDICTORS.md`); read with the `safetensors` crate, forward
+//! pass in [`net`] (no ML framework in the FMU).
 #![deny(unsafe_code)]
 
 pub mod net;
@@ -18,26 +23,47 @@ pub mod net;
 pub use net::{LstmNet, WeightsError};
 
 use fmi2_export::{InstantiateContext, ModelError};
+use predictor_common::weights::{select_set, SetChain, WeightsFile, SET_TAGS};
 use predictor_common::{Config, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// Weights file inside the FMU's `resources/`.
+/// The clean-input weights file inside the FMU's `resources/`.
 pub const WEIGHTS_FILE: &str = "lstm.safetensors";
+/// Stem of the weight-set files (`<stem>.safetensors`, `<stem>_<chain tag>.safetensors`).
+pub const WEIGHTS_STEM: &str = "lstm";
 
 /// The windowed LSTM predictor.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Lstm {
-    /// Read-only weights, shared between FMU state copies.
+    /// Read-only weights in use, shared between FMU state copies.
     pub net: Arc<LstmNet>,
+    /// The weight sets shipped, with the chain each was fitted for (clean first).
+    pub sets: Vec<(SetChain, Arc<LstmNet>)>,
 }
 
 impl Lstm {
     /// Load from a weights file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
-        let net = LstmNet::from_file(path).map_err(|e| ModelError::Error(e.to_string()))?;
-        Ok(Lstm { net: Arc::new(net) })
+        let (chain, net) = read_set(path)?;
+        let net = Arc::new(net);
+        Ok(Lstm {
+            sets: vec![(chain, net.clone())],
+            net,
+        })
     }
+}
+
+/// Read one weight set and the chain its metadata declares.
+pub fn read_set(path: &std::path::Path) -> Result<(SetChain, LstmNet), ModelError> {
+    let err = |e: WeightsError| ModelError::Error(e.to_string());
+    let bytes = predictor_common::weights::read(path).map_err(err)?;
+    let file = path.display().to_string();
+    let net = LstmNet::from_bytes(&bytes, &file).map_err(err)?;
+    let chain = WeightsFile::parse(&bytes, &file, net::FORMAT)
+        .and_then(|w| w.chain())
+        .map_err(err)?;
+    Ok((chain, net))
 }
 
 /// The trajectory interpolation shared by the trajectory predictors.
@@ -54,14 +80,29 @@ impl Predictor for Lstm {
                 "predictor_lstm: no resource directory given; {WEIGHTS_FILE} is needed"
             ))
         })?;
-        Self::from_file(&dir.join(WEIGHTS_FILE))
+        let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
+        for tag in &SET_TAGS[1..] {
+            let f = dir.join(predictor_common::weights::set_file(WEIGHTS_STEM, tag));
+            if f.exists() {
+                let (chain, net) = read_set(&f)?;
+                if chain.chain.tag() != *tag {
+                    return Err(ModelError::Error(format!(
+                        "{}: metadata 'chain' is {}, the file name says {tag}",
+                        f.display(),
+                        chain.chain.tag()
+                    )));
+                }
+                p.sets.push((chain, Arc::new(net)));
+            }
+        }
+        Ok(p)
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        // The shipped weights were trained on clean inputs: never used on another chain.
-        if !cfg.chain.is_clean() {
-            return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &["clean"]));
-        }
+        // Clean-fitted weights are never used on another chain: the chain picks the set.
+        let chains: Vec<SetChain> = self.sets.iter().map(|s| s.0.clone()).collect();
+        let idx = select_set(Self::MODEL_IDENTIFIER, &chains, &cfg.chain)?;
+        self.net = self.sets[idx].1.clone();
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the LSTM was trained at {} s, found {} s",

@@ -13,9 +13,13 @@
 //! state is already being updated but the outputs pass the input through. (h, c) are part of
 //! the FMU state (get/set/serialise).
 //!
-//! Extra parameter `weights` (vr 6): 0 selects [`WEIGHTS_FILE`] (trained on clean inputs), 1
-//! selects [`NOISY_WEIGHTS_FILE`] (trained on noisy + Eq. 21 low-pass filtered inputs against
-//! clean targets), any other value is an error at initialization.
+//! Weight sets: one per input chain, chosen by the contract's `noise_heave`, `noise_pitch`,
+//! `input_filter` and `omega_n` at initialization: [`WEIGHTS_FILE`] (clean inputs),
+//! `lstm_stream_noisy.safetensors` (raw noisy samples) and `lstm_stream_noisy_eq21.safetensors`
+//! (noisy samples through the Eq. 21 low-pass), each fitted against the clean motion and carrying
+//! the chain it was fitted for in its metadata. A chain with no set, a noise std outside a factor
+//! 2 of the fitted one or another ωn is refused at `fmi2ExitInitializationMode`, naming the
+//! parameter (`predictor_common::weights::select_set`). No extra parameters.
 #![deny(unsafe_code)]
 
 pub mod net;
@@ -23,14 +27,17 @@ pub mod net;
 pub use net::{LstmState, StreamNet, WeightsError};
 
 use fmi2_export::{InstantiateContext, ModelError};
-use predictor_common::{Config, ParamSpec, Predictor, PredictorFmu};
+use predictor_common::weights::{select_set, SetChain, WeightsFile, SET_TAGS};
+use predictor_common::{Config, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// Weights file inside the FMU's `resources/` (trained on clean inputs; `weights` = 0).
+/// Stem of the weight-set files (`<stem>.safetensors`, `<stem>_<chain tag>.safetensors`).
+pub const WEIGHTS_STEM: &str = "lstm_stream";
+/// The clean-input set inside the FMU's `resources/` (required).
 pub const WEIGHTS_FILE: &str = "lstm_stream.safetensors";
-/// Optional weights trained on noisy + Eq. 21 low-pass filtered inputs (`weights` = 1).
-pub const NOISY_WEIGHTS_FILE: &str = "lstm_stream_noisy.safetensors";
+/// The set for noisy samples through the Eq. 21 low-pass (optional).
+pub const NOISY_WEIGHTS_FILE: &str = "lstm_stream_noisy_eq21.safetensors";
 
 /// The trajectory interpolation shared by the trajectory predictors.
 pub use predictor_common::interpolate_trajectory as interpolate;
@@ -40,8 +47,8 @@ pub use predictor_common::interpolate_trajectory as interpolate;
 pub struct LstmStream {
     /// Read-only weights in use, shared between FMU state copies.
     pub net: Arc<StreamNet>,
-    /// The two weight sets (`weights` parameter 0 and 1; 1 is optional).
-    pub sets: [Option<Arc<StreamNet>>; 2],
+    /// The weight sets shipped, with the chain each was fitted for (clean first).
+    pub sets: Vec<(SetChain, Arc<StreamNet>)>,
     /// LSTM state after the last sample.
     pub state: LstmState,
 }
@@ -49,15 +56,23 @@ pub struct LstmStream {
 impl LstmStream {
     /// Load from a weights file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
-        let net = StreamNet::from_file(path).map_err(|e| ModelError::Error(e.to_string()))?;
-        Ok(Self::new(Arc::new(net)))
+        let (chain, net) = read_set(path)?;
+        let mut p = Self::new(Arc::new(net));
+        p.sets[0].0 = chain;
+        Ok(p)
     }
 
     /// A predictor at h = c = 0.
     pub fn new(net: Arc<StreamNet>) -> Self {
         let state = LstmState::zeros(net.hidden);
         LstmStream {
-            sets: [Some(net.clone()), None],
+            sets: vec![(
+                SetChain {
+                    file: WEIGHTS_FILE.into(),
+                    chain: predictor_common::InputChain::CLEAN,
+                },
+                net.clone(),
+            )],
             net,
             state,
         }
@@ -87,54 +102,27 @@ impl Predictor for LstmStream {
             ))
         })?;
         let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
-        let noisy = dir.join(NOISY_WEIGHTS_FILE);
-        if noisy.exists() {
-            let net = StreamNet::from_file(&noisy).map_err(|e| ModelError::Error(e.to_string()))?;
-            p.sets[1] = Some(Arc::new(net));
+        for tag in &SET_TAGS[1..] {
+            let f = dir.join(predictor_common::weights::set_file(WEIGHTS_STEM, tag));
+            if f.exists() {
+                let (chain, net) = read_set(&f)?;
+                if chain.chain.tag() != *tag {
+                    return Err(ModelError::Error(format!(
+                        "{}: metadata 'chain' is {}, the file name says {tag}",
+                        f.display(),
+                        chain.chain.tag()
+                    )));
+                }
+                p.sets.push((chain, Arc::new(net)));
+            }
         }
         Ok(p)
     }
 
-    fn extra_parameters() -> Vec<ParamSpec> {
-        vec![ParamSpec {
-            name: "weights",
-            unit: "",
-            start: 0.0,
-            min: 0.0,
-            max: 1.0,
-            description: "Weight set: 0 = trained on clean inputs (resources/lstm_stream.safetensors), 1 = trained on noisy + Eq. 21 low-pass filtered inputs (resources/lstm_stream_noisy.safetensors)",
-        }]
-    }
-
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let w = cfg.extra.first().copied().unwrap_or(0.0);
-        if w != 0.0 && w != 1.0 {
-            return Err(ModelError::Error(format!(
-                "weights: expected 0 (clean-trained) or 1 (noisy-trained), found {w}"
-            )));
-        }
-        // The input chain chooses the set: clean -> set 0, noisy + Eq. 21 -> set 1 (when
-        // shipped); `weights` = 1 on a clean chain is a contradiction; any other chain refuses.
-        let mut available = vec!["clean"];
-        if self.sets[1].is_some() {
-            available.push("noisy_eq21");
-        }
-        let idx = match cfg.chain.tag() {
-            "clean" if w == 0.0 => 0,
-            "clean" => {
-                return Err(ModelError::Error(format!(
-                    "weights: 1 selects the noisy-trained set, but the inputs are declared clean ({})",
-                    cfg.chain.describe()
-                )))
-            }
-            "noisy_eq21" if self.sets[1].is_some() => 1,
-            _ => return Err(cfg.chain.refusal(Self::MODEL_IDENTIFIER, &available)),
-        };
-        self.net = self.sets[idx].clone().ok_or_else(|| {
-            ModelError::Error(format!(
-                "weights: resources/{NOISY_WEIGHTS_FILE} missing"
-            ))
-        })?;
+        let chains: Vec<SetChain> = self.sets.iter().map(|s| s.0.clone()).collect();
+        let idx = select_set(Self::MODEL_IDENTIFIER, &chains, &cfg.chain)?;
+        self.net = self.sets[idx].1.clone();
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the streaming LSTM was trained at {} s, found {} s",
@@ -168,6 +156,18 @@ impl Predictor for LstmStream {
             interpolate(cur[1], &tp, horizon_s, self.net.dt_s),
         ])
     }
+}
+
+/// Read one weight set and the chain its metadata declares.
+pub fn read_set(path: &std::path::Path) -> Result<(SetChain, StreamNet), ModelError> {
+    let err = |e: predictor_common::weights::WeightsError| ModelError::Error(e.to_string());
+    let bytes = predictor_common::weights::read(path).map_err(err)?;
+    let file = path.display().to_string();
+    let net = StreamNet::from_bytes(&bytes, &file).map_err(err)?;
+    let chain = WeightsFile::parse(&bytes, &file, net::FORMAT)
+        .and_then(|w| w.chain())
+        .map_err(err)?;
+    Ok((chain, net))
 }
 
 /// The FMU model type.
@@ -364,56 +364,6 @@ mod tests {
             Err(ModelError::Error(m)) => assert!(m.contains("sample_period"), "{m}"),
             other => panic!("accepted: {:?}", other.map(|_| ())),
         }
-    }
-
-    /// The noisy + Eq. 21 chain selects the noisy-trained set (different predictions), clean
-    /// the clean one; `weights` 0.5 is an error naming the parameter.
-    #[test]
-    fn input_chain_selects_the_set() {
-        let w = vr::FIRST_EXTRA;
-        let noisy = predictor_common::InputChain {
-            noise_std: [0.063, 0.00239],
-            eq21: true,
-            omega_n: 0.8,
-        };
-        let run = |sel: f64| {
-            let mut extra = vec![(w, sel)];
-            if sel == 1.0 {
-                extra.extend(predictor_common::testing::chain_settings(&noisy));
-            }
-            let (mut m, mut v) = predictor_common::testing::instantiate::<LstmStream>(
-                Some(&resources()),
-                2.0,
-                &extra,
-            )
-            .unwrap();
-            for k in 0..300 {
-                let t = k as f64 * 0.1;
-                let x = predictor_common::testing::test_motion(t);
-                v.set_real(vr::HEAVE, x[0]);
-                v.set_real(vr::PITCH, x[1]);
-                m.do_step(&mut v, t, 0.1, &mut NoLog).unwrap();
-            }
-            (v.real(vr::HEAVE_PRED), m.predictor.net.training.clone())
-        };
-        let (a, ta) = run(0.0);
-        let (b, tb) = run(1.0);
-        assert_ne!(a, b);
-        assert!(!ta.contains("noisy") && tb.contains("noisy"), "{ta} / {tb}");
-        match predictor_common::testing::instantiate::<LstmStream>(
-            Some(&resources()),
-            2.0,
-            &[(w, 0.5)],
-        ) {
-            Err(ModelError::Error(m)) => assert!(m.contains("weights"), "{m}"),
-            other => panic!("accepted: {:?}", other.map(|_| ())),
-        }
-        // Raw noisy samples: no set was trained for them.
-        predictor_common::testing::check_refuses_chain::<LstmStream>(
-            Some(&resources()),
-            &[],
-            &predictor_common::InputChain { eq21: false, ..noisy },
-        );
     }
 
     #[test]
