@@ -24,7 +24,8 @@
 //! * read-out (R, b): ridge least squares of the clean normalised targets (50 points of each
 //!   channel, 0.1 … 5 s) on the features h_t that the FMU's own forward pass computes on the
 //!   training seas ([`crate::seas::training_seas`], 42 records, inputs through the chain, noise
-//!   seeds of the training set). The ridge is relative to the mean feature variance.
+//!   seeds of the training set), each sea weighted by 1 / its clean variance (the fit minimises
+//!   Σ nRMSE² over the seas). The ridge is relative to the mean feature variance.
 //!
 //! The bank parameters (ω_lo, ω_hi, κ, g) and the ridge were chosen on the validation sea only
 //! (`fit-lstm --sweep`). Deterministic: no random numbers are drawn except the seeded sea
@@ -167,18 +168,20 @@ impl Normal {
             count: 0,
         }
     }
-    fn add(&mut self, feat: &[f32], target: &[f64]) {
+    /// Add one sample with weight `wt`.
+    fn add(&mut self, feat: &[f32], target: &[f64], wt: f64) {
         let h = feat.len();
         let mut f = Vec::with_capacity(h + 1);
         f.extend(feat.iter().map(|v| *v as f64));
         f.push(1.0);
         for i in 0..=h {
             let fi = f[i];
+            let fw = fi * wt;
             for j in i..=h {
-                self.xtx[(i, j)] += fi * f[j];
+                self.xtx[(i, j)] += fw * f[j];
             }
             for (k, t) in target.iter().enumerate() {
-                self.xty[(i, k)] += fi * t;
+                self.xty[(i, k)] += fw * t;
             }
         }
         self.count += 1;
@@ -215,6 +218,14 @@ impl Normal {
         }
         Ok((r, b))
     }
+}
+
+/// Weight of a sea's samples in the read-out fit: 1 / (its clean variance, mean of the two
+/// normalised channels), so the fit minimises the sum over seas of nRMSE², the evaluation's
+/// metric, instead of favouring the high seas (whose errors are largest in absolute terms).
+fn sea_weight(y: &[[f64; 2]]) -> f64 {
+    let v = |c: usize| crate::data::std(&y.iter().map(|s| s[c]).collect::<Vec<_>>()).powi(2);
+    2.0 / (v(0) + v(1)).max(1e-12)
 }
 
 fn targets(y: &[[f64; 2]], t: usize, m: usize, out: &mut Vec<f64>) {
@@ -269,6 +280,7 @@ pub fn fit_stream(cfg: &BankConfig, data: &ChainData, warmup: usize) -> Result<S
     let mut ne = Normal::new(h, 2 * m);
     let mut tgt = Vec::with_capacity(2 * m);
     for (u, y) in &data.seas {
+        let wt = sea_weight(y);
         let mut st = LstmState::zeros(h);
         for (t, x) in u.iter().enumerate() {
             net.step([x[0] as f32, x[1] as f32], &mut st);
@@ -276,7 +288,7 @@ pub fn fit_stream(cfg: &BankConfig, data: &ChainData, warmup: usize) -> Result<S
                 continue;
             }
             targets(y, t, m, &mut tgt);
-            ne.add(&st.h, &tgt);
+            ne.add(&st.h, &tgt, wt);
         }
     }
     let (r, b) = ne.solve(cfg.ridge)?;
@@ -362,12 +374,13 @@ pub fn fit_windowed(
     let mut tgt = Vec::with_capacity(2 * m);
     let mut phase = 0usize;
     for (u, y) in &data.seas {
+        let wt = sea_weight(y);
         let n = u.len();
         let mut t = window - 1 + phase % cfg.window_stride.max(1);
         while t < n {
             let feat = windowed_features(&net, &u[t + 1 - window..=t]);
             targets(y, t, m, &mut tgt);
-            ne.add(&feat, &tgt);
+            ne.add(&feat, &tgt, wt);
             t += cfg.window_stride.max(1);
         }
         phase += 7;

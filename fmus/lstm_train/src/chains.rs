@@ -46,7 +46,74 @@ pub const PREDICTORS: &[(&str, Build)] = &[
     ("wiener_clean_spectrum", wiener_clean),
     ("lstm", lstm_windowed),
     ("lstm_stream", lstm_stream),
+    // The AR FMU through the contract (it refuses noisy chains: listed as refused there).
+    ("predictor_ar", |c| contract::<predictor_ar::Ar>(c, "fmus/predictor_ar", &[])),
 ];
+
+/// Any contract predictor `P` (its FMU code: `load` from its `resources/`, `configure` with the
+/// chain, `on_sample` and `predict` every sample), one instance per horizon. For a
+/// [`PREDICTORS`] entry: `("name", |c| contract::<my_crate::MyPredictor>(c, "fmus/my_crate", &[]))`;
+/// a refusal at `configure` (no model for the chain) gives `Ok(None)`.
+pub fn contract<P: predictor_common::Predictor>(
+    c: &Ctx,
+    crate_dir: &str,
+    extra: &[f64],
+) -> Result<Option<Box<dyn TrajectoryPredictor>>> {
+    let res = c.root.join(crate_dir).join("resources");
+    let ctx = fmi2_export::InstantiateContext {
+        instance_name: "eval",
+        resource_dir: res.exists().then_some(res.as_path()),
+    };
+    let mut per_k = vec![];
+    for h in CEILING_HORIZONS_S.iter().chain(crate::eval::ROLLING_HORIZONS_S.iter()) {
+        let k = steps_of(*h);
+        if per_k.iter().any(|(kk, _)| *kk == k) {
+            continue;
+        }
+        let mut p = P::load(&ctx).map_err(|e| anyhow::anyhow!("{}: {e:?}", P::MODEL_IDENTIFIER))?;
+        let cfg = predictor_common::Config {
+            horizon_s: k as f64 * crate::data::DT_S,
+            sample_period_s: crate::data::DT_S,
+            chain: c.chain.input_chain(),
+            extra: extra.to_vec(),
+        };
+        if p.configure(&cfg).is_err() {
+            return Ok(None);
+        }
+        per_k.push((k, p));
+    }
+    Ok(Some(Box::new(ContractTraj {
+        name: P::MODEL_IDENTIFIER.into(),
+        per_k,
+    })))
+}
+
+struct ContractTraj<P> {
+    name: String,
+    per_k: Vec<(usize, P)>,
+}
+
+impl<P: predictor_common::Predictor> TrajectoryPredictor for ContractTraj<P> {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+    fn feed(&mut self, x: &[[f64; 2]], want: bool, ks: &[usize]) -> Option<Vec<[f64; 2]>> {
+        let last = *x.last()?;
+        for (_, p) in self.per_k.iter_mut() {
+            p.on_sample(last);
+        }
+        if !want {
+            return None;
+        }
+        ks.iter()
+            .map(|k| {
+                let (_, p) = self.per_k.iter_mut().find(|(kk, _)| kk == k)?;
+                let n = p.history_len().min(x.len());
+                p.predict(&x[x.len() - n..], *k as f64 * crate::data::DT_S).ok()
+            })
+            .collect()
+    }
+}
 
 /// The clean-input Wiener weights of the true sea spectrum (what `predictor_wiener` computes
 /// from Hs/Tp, whatever the chain).

@@ -248,8 +248,8 @@ fn fit_lstm(args: &[String]) -> Result<()> {
                 ceil.error_std[0][0] / ceil.signal_std[0],
                 ceil.error_std[0][1] / ceil.signal_std[1],
             ];
-            for (lo, hi) in [(0.2, 1.6), (0.1, 1.6), (0.25, 1.3)] {
-                for kappa in [0.5, 1.0, 2.0] {
+            for (lo, hi) in [(0.2, 1.6), (0.3, 1.4)] {
+                for kappa in [0.25, 0.5] {
                     for ridge in [cfg.ridge] {
                         let c = BankConfig {
                             omega_lo: lo,

@@ -156,6 +156,15 @@ impl Chain {
         SensorParams::defaults().omega_n
     }
 
+    /// The contract's declaration of this chain.
+    pub fn input_chain(self) -> predictor_common::InputChain {
+        predictor_common::InputChain {
+            noise_std: self.noise_std(),
+            eq21: self.eq21(),
+            omega_n: self.omega_n(),
+        }
+    }
+
     /// The input the predictor sees for the clean motion `x`, noise stream `seed`: output k is
     /// what the sensor FMU shows at t_k after taking sample k.
     pub fn apply(self, x: &[[f64; 2]], seed: u64) -> Vec<[f64; 2]> {
