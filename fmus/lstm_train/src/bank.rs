@@ -462,3 +462,57 @@ pub fn set_file(stem: &str, chain: Chain) -> String {
         c => format!("{stem}_{}.safetensors", c.tag()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small_data() -> ChainData {
+        let seas: Vec<SeaSpec> = seas::training_seas().into_iter().step_by(20).collect();
+        let mut d = chain_data(&seas, Chain::NoisyEq21, None);
+        for s in d.seas.iter_mut() {
+            s.0.truncate(3000);
+            s.1.truncate(3000);
+        }
+        d
+    }
+
+    /// Same data ⇒ bit-identical weights (closed-form fit, fixed summation order).
+    #[test]
+    fn fit_is_deterministic() {
+        let d = small_data();
+        let cfg = BankConfig {
+            hidden: 16,
+            stride: 3,
+            ..BankConfig::default()
+        };
+        let a = fit_stream(&cfg, &d, 300).unwrap();
+        let b = fit_stream(&cfg, &d, 300).unwrap();
+        assert_eq!(a, b);
+        assert!(a.fc2_w.iter().any(|v| *v != 0.0));
+    }
+
+    /// The bank runs in the LSTM's near-linear regime: doubling the input doubles the cell
+    /// state to 1 % (relative to its largest value), with the gates fixed at ½ (the cell is the designed linear
+    /// resonator bank, not an accident of training).
+    #[test]
+    fn bank_is_near_linear_on_sea_inputs() {
+        let d = small_data();
+        let cfg = BankConfig::default();
+        let net = stream_skeleton(&cfg, d.scale, 300).unwrap();
+        let u = &d.seas[0].0;
+        let (mut s1, mut s2) = (LstmState::zeros(cfg.hidden), LstmState::zeros(cfg.hidden));
+        let mut worst = 0.0f64;
+        for x in u {
+            net.step([x[0] as f32, x[1] as f32], &mut s1);
+            net.step([2.0 * x[0] as f32, 2.0 * x[1] as f32], &mut s2);
+            let big = s1.c.iter().fold(0f32, |a, v| a.max(v.abs())) as f64;
+            for (a, b) in s1.c.iter().zip(&s2.c) {
+                worst = worst.max(((2.0 * a - b) as f64).abs() / big.max(1e-12));
+            }
+        }
+        assert!(worst < 1e-2, "relative non-linearity {worst}");
+        let big = s1.c.iter().fold(0f32, |a, v| a.max(v.abs()));
+        assert!(big > 1e-4 && big < 0.1, "cell state scale {big}");
+    }
+}

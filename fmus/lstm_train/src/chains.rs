@@ -118,7 +118,8 @@ impl<P: predictor_common::Predictor> TrajectoryPredictor for ContractTraj<P> {
 /// The clean-input Wiener weights of the true sea spectrum (what `predictor_wiener` computes
 /// from Hs/Tp, whatever the chain).
 fn wiener_clean(c: &Ctx) -> Result<Option<Box<dyn TrajectoryPredictor>>> {
-    let ks: Vec<usize> = (1..=50).collect();
+    let mut ks: Vec<usize> = CEILING_HORIZONS_S.iter().map(|h| steps_of(*h)).collect();
+    ks.extend(crate::eval::ROLLING_HORIZONS_S.iter().map(|h| steps_of(*h)));
     Ok(Some(Box::new(WienerTraj::new(&c.sea.sea, CEILING_WINDOW, &ks)?)))
 }
 

@@ -511,7 +511,10 @@ mod tests {
 
     /// The FMU's hand-written f32 step + head gives the numbers of the candle forward pass
     /// used in training, over 600 samples of the test record (state carried across six
-    /// 100-step chunks on the candle side).
+    /// 100-step chunks on the candle side). Tolerance: 1e-4 (normalised units) plus a
+    /// rounding bound of the head's last layer, 1e-5 × Σ_j |W2_ij · a_j| (a the hidden
+    /// activations): both sides sum in f32 in different orders, and a read-out fitted by least
+    /// squares on strongly correlated features has terms much larger than its output.
     #[test]
     fn fmu_step_is_pinned_to_candle() {
         let net = shipped();
@@ -526,10 +529,29 @@ mod tests {
             .take(600)
             .map(|(h, p)| [*h, *p])
             .collect();
+        // Per step: the FMU's output and the rounding bound of its last layer.
+        let mut st = LstmState::zeros(net.hidden);
+        let mut bound = vec![];
+        for s in &samples {
+            net.step(net.normalise(*s), &mut st);
+            let a: Vec<f32> = net
+                .fc1_w
+                .chunks_exact(net.hidden)
+                .zip(&net.fc1_b)
+                .map(|(r, b)| (r.iter().zip(&st.h).map(|(w, h)| w * h).sum::<f32>() + b).max(0.0))
+                .collect();
+            bound.push(
+                net.fc2_w
+                    .chunks_exact(net.fc)
+                    .map(|r| 1e-4 + 1e-5 * r.iter().zip(&a).map(|(w, v)| (w * v).abs()).sum::<f32>())
+                    .collect::<Vec<f32>>(),
+            );
+        }
         let fmu = net.run_normalised(&samples);
         let mut h = Tensor::zeros((1, net.hidden), DType::F32, &dev).unwrap();
         let mut c = h.clone();
         let mut worst = 0.0f32;
+        let mut worst_bound = f32::INFINITY;
         for chunk in samples.chunks(100).enumerate() {
             let (ci, ch) = chunk;
             let x: Vec<f32> = ch.iter().flat_map(|s| net.normalise(*s)).collect();
@@ -539,14 +561,19 @@ mod tests {
             c = cn;
             let y = y.squeeze(0).unwrap().to_vec2::<f32>().unwrap();
             for (k, row) in y.iter().enumerate() {
-                for (a, b) in row.iter().zip(&fmu[ci * 100 + k]) {
-                    worst = worst.max((a - b).abs());
+                let t = ci * 100 + k;
+                for ((a, b), tol) in row.iter().zip(&fmu[t]).zip(&bound[t]) {
+                    let d = (a - b).abs();
+                    if d / tol > worst / worst_bound {
+                        worst = d;
+                        worst_bound = *tol;
+                    }
                 }
             }
         }
         assert!(
-            worst < 1e-4,
-            "max |candle − FMU| = {worst} (normalised units)"
+            worst <= worst_bound,
+            "|candle − FMU| = {worst} exceeds its bound {worst_bound} (normalised units)"
         );
     }
 }

@@ -48,6 +48,32 @@ fn candle_nn_forward(bytes: Vec<u8>, net: &LstmNet, x: &Tensor) -> Vec<Vec<f32>>
     fc3.forward(&a2).unwrap().to_vec2::<f32>().unwrap()
 }
 
+/// Σ_j |W3_kj · a2_j| for each output k of the FMU's head on a window (SI samples).
+fn last_layer_terms(net: &LstmNet, window: &[[f64; 2]]) -> Vec<f64> {
+    let (mut h, mut c, mut g) = (
+        vec![0.0; net.hidden],
+        vec![0.0; net.hidden],
+        vec![0.0; 4 * net.hidden],
+    );
+    for v in window {
+        net.step([v[0] / net.scale[0], v[1] / net.scale[1]], &mut h, &mut c, &mut g);
+    }
+    let dense = |w: &[f32], b: &[f32], x: &[f64]| -> Vec<f64> {
+        w.chunks_exact(x.len())
+            .zip(b)
+            .map(|(r, bv)| {
+                (r.iter().zip(x).map(|(w, v)| *w as f64 * v).sum::<f64>() + *bv as f64).max(0.0)
+            })
+            .collect()
+    };
+    let a1 = dense(&net.fc1_w, &net.fc1_b, &h);
+    let a2 = dense(&net.fc2_w, &net.fc2_b, &a1);
+    net.fc3_w
+        .chunks_exact(net.fc)
+        .map(|r| r.iter().zip(&a2).map(|(w, v)| (*w as f64 * v).abs()).sum())
+        .collect()
+}
+
 #[test]
 fn fmu_forward_pass_equals_candle() {
     let (net, bytes) = weights();
@@ -75,17 +101,22 @@ fn fmu_forward_pass_equals_candle() {
         let fmu = net.predict_trajectory(&s.input[t + 1 - n..=t]);
         let m = net.horizon_steps;
         let big = reference[b].iter().fold(0f32, |a, v| a.max(v.abs())) as f64;
+        let terms = last_layer_terms(&net, &s.input[t + 1 - n..=t]);
         for k in 0..2 * m {
+            // f32 rounding of candle's sums: relative to the output and to the magnitude of
+            // the last layer's terms (a least-squares read-out of correlated features has terms
+            // much larger than its output).
+            let tol = 1e-5 * big + 1e-5 * terms[k];
             let sc = net.scale[k / m];
             let r = reference[b][k] as f64;
             let fmu_n = fmu[k] / sc;
             assert!(
-                (fmu_n - r).abs() <= 1e-5 * big,
-                "window ending {t}, output {k}: FMU {fmu_n} vs candle_nn {r} (max |y| {big})"
+                (fmu_n - r).abs() <= tol,
+                "window ending {t}, output {k}: FMU {fmu_n} vs candle_nn {r} (tolerance {tol})"
             );
             let tg = training_graph[b][k] as f64;
             assert!(
-                (tg - r).abs() <= 1e-5 * big,
+                (tg - r).abs() <= tol,
                 "window ending {t}, output {k}: training graph {tg} vs candle_nn {r}"
             );
         }
