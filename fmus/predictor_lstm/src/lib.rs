@@ -242,11 +242,37 @@ mod tests {
     #[test]
     fn serialisation_round_trip() {
         let net = LstmNet::from_file(&resources().join(WEIGHTS_FILE)).unwrap();
-        // The shipped weights are F16: stored again as F16 or F32 they read back identically.
+        // The shipped weights are F32: stored again as F32 they read back identically.
+        let bytes = net::serialize(&net.to_tensors(), &net.metadata(), safetensors::Dtype::F32)
+            .unwrap();
+        assert_eq!(net, LstmNet::from_bytes(&bytes, "round-trip").unwrap());
+        // Values that F16 represents (rounded through it, read-out scaled into its range) read
+        // back identically from F16 and from F32.
+        let mut small = net.clone();
+        for v in small.fc3_w.iter_mut() {
+            *v = net::f16_to_f32(net::f32_to_f16(*v * 1e-4));
+        }
+        let r16 = |v: f32| net::f16_to_f32(net::f32_to_f16(v));
+        for t in [
+            &mut small.w_ih,
+            &mut small.w_hh,
+            &mut small.b_ih,
+            &mut small.b_hh,
+            &mut small.fc1_w,
+            &mut small.fc1_b,
+            &mut small.fc2_w,
+            &mut small.fc2_b,
+            &mut small.fc3_b,
+        ] {
+            for v in t.iter_mut() {
+                *v = r16(*v);
+            }
+        }
+        small.scale = small.scale.map(|v| r16(v as f32) as f64);
         for dtype in [safetensors::Dtype::F16, safetensors::Dtype::F32] {
-            let bytes = net::serialize(&net.to_tensors(), &net.metadata(), dtype).unwrap();
+            let bytes = net::serialize(&small.to_tensors(), &small.metadata(), dtype).unwrap();
             let again = LstmNet::from_bytes(&bytes, "round-trip").unwrap();
-            assert_eq!(net, again);
+            assert_eq!(small, again, "{dtype:?}");
         }
     }
 }
