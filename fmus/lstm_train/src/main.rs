@@ -13,7 +13,8 @@
 //!   ceiling, per input chain and evaluation sea (`lstm_train::chains`), printed and written to
 //!   `DIR/ceiling.csv`.
 //! * `fit-lstm [--net stream|windowed|both] [--chain clean|noisy|noisy_eq21|all] [--sweep]
-//!   [bank options]`: the chain-aware LSTM weight sets (`lstm_train::bank`).
+//!   [--window N] [--out-dir DIR] [bank options]`: the chain-aware LSTM weight sets
+//!   (`lstm_train::bank`); `--window` and `--out-dir` (windowed only) serve the input-length sweep.
 //! * `bench [--train-steps K]`: inference latency and training cost (`lstm_train::bench`).
 
 use anyhow::{bail, Context, Result};
@@ -295,12 +296,22 @@ fn fit_lstm(args: &[String]) -> Result<()> {
                 let b = bank::windowed_bytes(&n, chain, dtype)?;
                 predictor_lstm::LstmNet::from_bytes(&b, "in-memory").map_err(anyhow::Error::msg)
             };
-            let n = bank::fit_windowed(&cfg, &data, 250, 512, &quantise)?;
+            let window: usize = match opt(args, "--window") {
+                Some(v) => v.parse().with_context(|| format!("--window: cannot parse {v:?}"))?,
+                None => 250,
+            };
+            if !(1..=3000).contains(&window) {
+                bail!("--window: expected 1 ..= 3000 samples, found {window}");
+            }
+            let n = bank::fit_windowed(&cfg, &data, window, 512, &quantise)?;
             let mut n = quantise(n)?;
             n.trained_by = format!("cargo run -p lstm_train --release -- fit-lstm --net windowed --chain {} {}{}", chain.tag(), cfg.args(), if f32_store { " --f32" } else { "" });
-            n.training = bank::training_text(chain, &cfg, "windowed LSTM (window 250, FC 512/512)");
+            n.training = bank::training_text(chain, &cfg, &format!("windowed LSTM (window {window}, FC 512/512)"));
             let ev = windowed_val(&n, &vi, &vt, 30, 10);
-            let f = root.join("fmus/predictor_lstm/resources").join(bank::set_file("lstm", chain));
+            let f = match opt(args, "--out-dir") {
+                Some(d) => PathBuf::from(d).join(bank::set_file("lstm", chain)),
+                None => root.join("fmus/predictor_lstm/resources").join(bank::set_file("lstm", chain)),
+            };
             std::fs::write(&f, bank::windowed_bytes(&n, chain, dtype)?).with_context(|| format!("writing {}", f.display()))?;
             println!(
                 "windowed {}: validation nRMSE@3s {:.4} / {:.4}; {:.0} s; wrote {}",
