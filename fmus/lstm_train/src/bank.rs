@@ -112,7 +112,8 @@ impl BankConfig {
                 for p in 0..2 {
                     for q in 0..2 {
                         let eye = if p == q { 1.0 } else { 0.0 };
-                        w_hh[(2 * h + base + p) * h + base + q] = (4.0 * a[p][q] - 2.0 * eye) as f32;
+                        w_hh[(2 * h + base + p) * h + base + q] =
+                            (4.0 * a[p][q] - 2.0 * eye) as f32;
                     }
                 }
                 // B = g (1 − r) into the first state; W_g = 2B.
@@ -133,7 +134,10 @@ pub struct ChainData {
 pub fn pooled_scale(seas: &[(Vec<[f64; 2]>, Vec<[f64; 2]>)]) -> [f64; 2] {
     let mut out = [0.0; 2];
     for (c, o) in out.iter_mut().enumerate() {
-        let all: Vec<f64> = seas.iter().flat_map(|s| s.1.iter().map(move |v| v[c])).collect();
+        let all: Vec<f64> = seas
+            .iter()
+            .flat_map(|s| s.1.iter().map(move |v| v[c]))
+            .collect();
         *o = crate::data::std(&all);
     }
     out
@@ -145,7 +149,9 @@ pub fn chain_data(list: &[SeaSpec], chain: Chain, scale: Option<[f64; 2]>) -> Ch
     let raw: Vec<_> = list.iter().map(|s| s.series(chain)).collect();
     let scale = scale.unwrap_or_else(|| pooled_scale(&raw));
     let norm = |v: &[[f64; 2]]| -> Vec<[f64; 2]> {
-        v.iter().map(|x| [x[0] / scale[0], x[1] / scale[1]]).collect()
+        v.iter()
+            .map(|x| [x[0] / scale[0], x[1] / scale[1]])
+            .collect()
     };
     ChainData {
         scale,
@@ -200,7 +206,9 @@ impl Normal {
             self.xtx[(i, i)] += ridge * mean_var;
         }
         // Feature scaling for conditioning.
-        let d: Vec<f64> = (0..n).map(|i| self.xtx[(i, i)].sqrt().max(1e-300)).collect();
+        let d: Vec<f64> = (0..n)
+            .map(|i| self.xtx[(i, i)].sqrt().max(1e-300))
+            .collect();
         let a = DMatrix::from_fn(n, n, |i, j| self.xtx[(i, j)] / (d[i] * d[j]));
         let chol = a
             .cholesky()
@@ -313,7 +321,10 @@ pub fn windowed_skeleton(
 ) -> Result<LstmNet> {
     let h = cfg.hidden;
     if fc < 2 * h {
-        bail!("--fc: the pass-through head needs at least 2H = {} units, found {fc}", 2 * h);
+        bail!(
+            "--fc: the pass-through head needs at least 2H = {} units, found {fc}",
+            2 * h
+        );
     }
     let [w_ih, w_hh, b_ih, b_hh] = cfg.lstm_tensors()?;
     let mut fc1_w = vec![0f32; fc * h];
@@ -436,7 +447,10 @@ pub fn chain_metadata(chain: Chain) -> Vec<(String, String)> {
         ("chain".into(), chain.tag().into()),
         ("chain.noise_heave".into(), n[0].to_string()),
         ("chain.noise_pitch".into(), n[1].to_string()),
-        ("chain.input_filter".into(), u8::from(chain.eq21()).to_string()),
+        (
+            "chain.input_filter".into(),
+            u8::from(chain.eq21()).to_string(),
+        ),
         ("chain.omega_n".into(), chain.omega_n().to_string()),
     ]
 }
@@ -445,14 +459,16 @@ pub fn chain_metadata(chain: Chain) -> Vec<(String, String)> {
 pub fn stream_bytes(net: &StreamNet, chain: Chain) -> Result<Vec<u8>> {
     let mut meta = net.metadata();
     meta.extend(chain_metadata(chain));
-    predictor_lstm_stream::net::serialize(&net.to_tensors(), &meta).map_err(|e| anyhow::anyhow!("{e}"))
+    predictor_lstm_stream::net::serialize(&net.to_tensors(), &meta)
+        .map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 /// The safetensors bytes of a windowed set with its chain metadata, stored as `dtype`.
 pub fn windowed_bytes(net: &LstmNet, chain: Chain, dtype: safetensors::Dtype) -> Result<Vec<u8>> {
     let mut meta = net.metadata();
     meta.extend(chain_metadata(chain));
-    predictor_lstm::net::serialize(&net.to_tensors(), &meta, dtype).map_err(|e| anyhow::anyhow!("{e}"))
+    predictor_lstm::net::serialize(&net.to_tensors(), &meta, dtype)
+        .map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 /// File name of a set: `<stem>.safetensors` (clean) or `<stem>_<tag>.safetensors`.

@@ -114,9 +114,9 @@ impl Ceiling {
         for d in 0..m {
             gm[(d, d)] *= 1.0 + loading;
         }
-        let chol = gm
-            .cholesky()
-            .with_context(|| format!("ceiling normal equations ({}, {})", chain.tag(), sea.label))?;
+        let chol = gm.cholesky().with_context(|| {
+            format!("ceiling normal equations ({}, {})", chain.tag(), sea.label)
+        })?;
         let mut w = Vec::with_capacity(ks.len());
         let mut err = Vec::with_capacity(ks.len());
         for &k in ks {
@@ -126,9 +126,7 @@ impl Ceiling {
                 let mut r = DVector::<f64>::zeros(m);
                 for i in 0..n {
                     for a in 0..2 {
-                        let v: f64 = (0..p)
-                            .map(|j| h[j] * cx(y, a, (k + i + j) as isize))
-                            .sum();
+                        let v: f64 = (0..p).map(|j| h[j] * cx(y, a, (k + i + j) as isize)).sum();
                         r[2 * i + a] = v / (sd_x[y] * sd_u[a]);
                     }
                 }
@@ -177,9 +175,7 @@ impl TrajectoryPredictor for Ceiling {
         if !want {
             return None;
         }
-        ks.iter()
-            .map(|&k| self.apply(k, x))
-            .collect()
+        ks.iter().map(|&k| self.apply(k, x)).collect()
     }
 }
 

@@ -47,7 +47,9 @@ pub const PREDICTORS: &[(&str, Build)] = &[
     ("lstm", lstm_windowed),
     ("lstm_stream", lstm_stream),
     // The AR FMU through the contract (it refuses noisy chains: listed as refused there).
-    ("predictor_ar", |c| contract::<predictor_ar::Ar>(c, "fmus/predictor_ar", &[])),
+    ("predictor_ar", |c| {
+        contract::<predictor_ar::Ar>(c, "fmus/predictor_ar", &[])
+    }),
 ];
 
 /// Any contract predictor `P` (its FMU code: `load` from its `resources/`, `configure` with the
@@ -65,7 +67,10 @@ pub fn contract<P: predictor_common::Predictor>(
         resource_dir: res.exists().then_some(res.as_path()),
     };
     let mut per_k = vec![];
-    for h in CEILING_HORIZONS_S.iter().chain(crate::eval::ROLLING_HORIZONS_S.iter()) {
+    for h in CEILING_HORIZONS_S
+        .iter()
+        .chain(crate::eval::ROLLING_HORIZONS_S.iter())
+    {
         let k = steps_of(*h);
         if per_k.iter().any(|(kk, _)| *kk == k) {
             continue;
@@ -109,7 +114,8 @@ impl<P: predictor_common::Predictor> TrajectoryPredictor for ContractTraj<P> {
             .map(|k| {
                 let (_, p) = self.per_k.iter_mut().find(|(kk, _)| kk == k)?;
                 let n = p.history_len().min(x.len());
-                p.predict(&x[x.len() - n..], *k as f64 * crate::data::DT_S).ok()
+                p.predict(&x[x.len() - n..], *k as f64 * crate::data::DT_S)
+                    .ok()
             })
             .collect()
     }
@@ -120,7 +126,11 @@ impl<P: predictor_common::Predictor> TrajectoryPredictor for ContractTraj<P> {
 fn wiener_clean(c: &Ctx) -> Result<Option<Box<dyn TrajectoryPredictor>>> {
     let mut ks: Vec<usize> = CEILING_HORIZONS_S.iter().map(|h| steps_of(*h)).collect();
     ks.extend(crate::eval::ROLLING_HORIZONS_S.iter().map(|h| steps_of(*h)));
-    Ok(Some(Box::new(WienerTraj::new(&c.sea.sea, CEILING_WINDOW, &ks)?)))
+    Ok(Some(Box::new(WienerTraj::new(
+        &c.sea.sea,
+        CEILING_WINDOW,
+        &ks,
+    )?)))
 }
 
 /// The windowed LSTM set shipped for the chain (`predictor_lstm`'s selection).
@@ -218,12 +228,23 @@ pub fn ceiling_table(
             } else {
                 Inputs::NoisyFiltered
             };
-            let (tab, _) = evaluate(&mut preds, &input, &truth, inputs, &CEILING_HORIZONS_S, stride);
+            let (tab, _) = evaluate(
+                &mut preds,
+                &input,
+                &truth,
+                inputs,
+                &CEILING_HORIZONS_S,
+                stride,
+            );
             let ceil = tab.rows[0].nrmse.clone();
             let theory: Vec<[f64; 2]> = CEILING_HORIZONS_S
                 .iter()
                 .map(|h| {
-                    let j = ceiling.ks.iter().position(|k| *k == steps_of(*h)).unwrap_or(0);
+                    let j = ceiling
+                        .ks
+                        .iter()
+                        .position(|k| *k == steps_of(*h))
+                        .unwrap_or(0);
                     [
                         ceiling.error_std[j][0] / ceiling.signal_std[0],
                         ceiling.error_std[j][1] / ceiling.signal_std[1],
@@ -252,7 +273,10 @@ pub fn ceiling_table(
                     count: 0,
                 });
             }
-            let j3 = CEILING_HORIZONS_S.iter().position(|h| *h == 3.0).unwrap_or(0);
+            let j3 = CEILING_HORIZONS_S
+                .iter()
+                .position(|h| *h == 3.0)
+                .unwrap_or(0);
             log(&format!(
                 "{} / {}: ceiling nRMSE@3s {:.4} / {:.4} (theory {:.4} / {:.4}), {:.0} s",
                 sea.label,
@@ -320,7 +344,12 @@ pub fn ceiling_text(rows: &[CeilingRow]) -> String {
     for r in rows {
         if (r.sea.clone(), Some(r.chain)) != last {
             last = (r.sea.clone(), Some(r.chain));
-            let _ = writeln!(s, "\n{} / {}: ratio to the ceiling, heave / pitch", r.sea, r.chain.tag());
+            let _ = writeln!(
+                s,
+                "\n{} / {}: ratio to the ceiling, heave / pitch",
+                r.sea,
+                r.chain.tag()
+            );
             let _ = write!(s, "{:22}", "predictor");
             for h in show {
                 let _ = write!(s, " {:>13}", format!("{h} s"));
@@ -339,8 +368,15 @@ pub fn ceiling_text(rows: &[CeilingRow]) -> String {
             }
         }
         if r.predictor == "ceiling" {
-            let j3 = CEILING_HORIZONS_S.iter().position(|h| *h == 3.0).unwrap_or(0);
-            let _ = write!(s, "   (nRMSE@3s {:.4}/{:.4})", r.ceiling[j3][0], r.ceiling[j3][1]);
+            let j3 = CEILING_HORIZONS_S
+                .iter()
+                .position(|h| *h == 3.0)
+                .unwrap_or(0);
+            let _ = write!(
+                s,
+                "   (nRMSE@3s {:.4}/{:.4})",
+                r.ceiling[j3][0], r.ceiling[j3][1]
+            );
         }
         s.push('\n');
     }

@@ -425,7 +425,10 @@ pub fn shipped_predictors(
     }
     for (label, file) in [
         ("lstm_stream", predictor_lstm_stream::WEIGHTS_FILE),
-        ("lstm_stream_noisy_eq21", "lstm_stream_noisy_eq21.safetensors"),
+        (
+            "lstm_stream_noisy_eq21",
+            "lstm_stream_noisy_eq21.safetensors",
+        ),
     ] {
         let p = root.join("fmus/predictor_lstm_stream/resources").join(file);
         match StreamNet::from_file(&p) {

@@ -196,7 +196,10 @@ fn fit_lstm(args: &[String]) -> Result<()> {
     let mut cfg = BankConfig::default();
     let num = |name: &str| -> Result<Option<f64>> {
         opt(args, name)
-            .map(|s| s.parse::<f64>().with_context(|| format!("{name}: cannot parse {s:?}")))
+            .map(|s| {
+                s.parse::<f64>()
+                    .with_context(|| format!("{name}: cannot parse {s:?}"))
+            })
             .transpose()
     };
     if let Some(v) = num("--hidden")? {
@@ -225,8 +228,9 @@ fn fit_lstm(args: &[String]) -> Result<()> {
     }
     let chains: Vec<Chain> = match opt(args, "--chain").unwrap_or("all") {
         "all" => Chain::ALL.to_vec(),
-        t => vec![Chain::from_tag(t)
-            .with_context(|| format!("--chain: expected clean, noisy, noisy_eq21 or all, found {t:?}"))?],
+        t => vec![Chain::from_tag(t).with_context(|| {
+            format!("--chain: expected clean, noisy, noisy_eq21 or all, found {t:?}")
+        })?],
     };
     let net = opt(args, "--net").unwrap_or("both");
     if !["stream", "windowed", "both"].contains(&net) {
@@ -279,25 +283,42 @@ fn fit_lstm(args: &[String]) -> Result<()> {
         let (vi, vt) = val.series(chain);
         if net != "windowed" {
             let mut n = bank::fit_stream(&cfg, &data, warmup)?;
-            n.trained_by = format!("cargo run -p lstm_train --release -- fit-lstm --net stream --chain {} {}", chain.tag(), cfg.args());
+            n.trained_by = format!(
+                "cargo run -p lstm_train --release -- fit-lstm --net stream --chain {} {}",
+                chain.tag(),
+                cfg.args()
+            );
             n.training = bank::training_text(chain, &cfg, "streaming LSTM");
             let e = lstm_train::stream::nrmse_at(&n, &vi, &vt, 30);
-            let f = root.join("fmus/predictor_lstm_stream/resources").join(bank::set_file("lstm_stream", chain));
-            std::fs::write(&f, bank::stream_bytes(&n, chain)?).with_context(|| format!("writing {}", f.display()))?;
+            let f = root
+                .join("fmus/predictor_lstm_stream/resources")
+                .join(bank::set_file("lstm_stream", chain));
+            std::fs::write(&f, bank::stream_bytes(&n, chain)?)
+                .with_context(|| format!("writing {}", f.display()))?;
             println!(
                 "stream {}: validation nRMSE@3s {:.4} / {:.4}; {:.0} s; wrote {}",
-                chain.tag(), e[0], e[1], t0.elapsed().as_secs_f64(), f.display()
+                chain.tag(),
+                e[0],
+                e[1],
+                t0.elapsed().as_secs_f64(),
+                f.display()
             );
         }
         if net != "stream" {
             let t1 = std::time::Instant::now();
-            let dtype = if f32_store { safetensors::Dtype::F32 } else { safetensors::Dtype::F16 };
+            let dtype = if f32_store {
+                safetensors::Dtype::F32
+            } else {
+                safetensors::Dtype::F16
+            };
             let quantise = |n: predictor_lstm::LstmNet| -> Result<predictor_lstm::LstmNet> {
                 let b = bank::windowed_bytes(&n, chain, dtype)?;
                 predictor_lstm::LstmNet::from_bytes(&b, "in-memory").map_err(anyhow::Error::msg)
             };
             let window: usize = match opt(args, "--window") {
-                Some(v) => v.parse().with_context(|| format!("--window: cannot parse {v:?}"))?,
+                Some(v) => v
+                    .parse()
+                    .with_context(|| format!("--window: cannot parse {v:?}"))?,
                 None => 250,
             };
             if !(1..=3000).contains(&window) {
@@ -305,17 +326,33 @@ fn fit_lstm(args: &[String]) -> Result<()> {
             }
             let n = bank::fit_windowed(&cfg, &data, window, 512, &quantise)?;
             let mut n = quantise(n)?;
-            n.trained_by = format!("cargo run -p lstm_train --release -- fit-lstm --net windowed --chain {} {}{}", chain.tag(), cfg.args(), if f32_store { " --f32" } else { "" });
-            n.training = bank::training_text(chain, &cfg, &format!("windowed LSTM (window {window}, FC 512/512)"));
+            n.trained_by = format!(
+                "cargo run -p lstm_train --release -- fit-lstm --net windowed --chain {} {}{}",
+                chain.tag(),
+                cfg.args(),
+                if f32_store { " --f32" } else { "" }
+            );
+            n.training = bank::training_text(
+                chain,
+                &cfg,
+                &format!("windowed LSTM (window {window}, FC 512/512)"),
+            );
             let ev = windowed_val(&n, &vi, &vt, 30, 10);
             let f = match opt(args, "--out-dir") {
                 Some(d) => PathBuf::from(d).join(bank::set_file("lstm", chain)),
-                None => root.join("fmus/predictor_lstm/resources").join(bank::set_file("lstm", chain)),
+                None => root
+                    .join("fmus/predictor_lstm/resources")
+                    .join(bank::set_file("lstm", chain)),
             };
-            std::fs::write(&f, bank::windowed_bytes(&n, chain, dtype)?).with_context(|| format!("writing {}", f.display()))?;
+            std::fs::write(&f, bank::windowed_bytes(&n, chain, dtype)?)
+                .with_context(|| format!("writing {}", f.display()))?;
             println!(
                 "windowed {}: validation nRMSE@3s {:.4} / {:.4}; {:.0} s; wrote {}",
-                chain.tag(), ev[0], ev[1], t1.elapsed().as_secs_f64(), f.display()
+                chain.tag(),
+                ev[0],
+                ev[1],
+                t1.elapsed().as_secs_f64(),
+                f.display()
             );
         }
     }
@@ -323,7 +360,13 @@ fn fit_lstm(args: &[String]) -> Result<()> {
 }
 
 /// nRMSE of a windowed net at `k` steps on a record, every `stride`-th window end.
-fn windowed_val(net: &predictor_lstm::LstmNet, input: &[[f64; 2]], truth: &[[f64; 2]], k: usize, stride: usize) -> [f64; 2] {
+fn windowed_val(
+    net: &predictor_lstm::LstmNet,
+    input: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    k: usize,
+    stride: usize,
+) -> [f64; 2] {
     let mut se = [0.0; 2];
     let mut n = 0usize;
     let mut t = 300;
@@ -336,6 +379,12 @@ fn windowed_val(net: &predictor_lstm::LstmNet, input: &[[f64; 2]], truth: &[[f64
         t += stride;
     }
     let col = |c: usize| truth.iter().map(|v| v[c]).collect::<Vec<_>>();
-    let sd = [lstm_train::data::std(&col(0)), lstm_train::data::std(&col(1))];
-    [(se[0] / n as f64).sqrt() / sd[0], (se[1] / n as f64).sqrt() / sd[1]]
+    let sd = [
+        lstm_train::data::std(&col(0)),
+        lstm_train::data::std(&col(1)),
+    ];
+    [
+        (se[0] / n as f64).sqrt() / sd[0],
+        (se[1] / n as f64).sqrt() / sd[1],
+    ]
 }

@@ -261,7 +261,10 @@ mod tests {
         let x: Vec<[f64; 2]> = (0..1500)
             .map(|k| {
                 let t = k as f64 * DT_S;
-                [(0.5 * t).sin() + 0.3 * (0.9 * t).cos(), 0.01 * (0.7 * t).sin()]
+                [
+                    (0.5 * t).sin() + 0.3 * (0.9 * t).cos(),
+                    0.01 * (0.7 * t).sin(),
+                ]
             })
             .collect();
         let mut s = Sensor::new(

@@ -543,7 +543,9 @@ mod tests {
             bound.push(
                 net.fc2_w
                     .chunks_exact(net.fc)
-                    .map(|r| 1e-4 + 1e-5 * r.iter().zip(&a).map(|(w, v)| (w * v).abs()).sum::<f32>())
+                    .map(|r| {
+                        1e-4 + 1e-5 * r.iter().zip(&a).map(|(w, v)| (w * v).abs()).sum::<f32>()
+                    })
                     .collect::<Vec<f32>>(),
             );
         }

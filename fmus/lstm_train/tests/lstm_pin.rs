@@ -56,7 +56,12 @@ fn last_layer_terms(net: &LstmNet, window: &[[f64; 2]]) -> Vec<f64> {
         vec![0.0; 4 * net.hidden],
     );
     for v in window {
-        net.step([v[0] / net.scale[0], v[1] / net.scale[1]], &mut h, &mut c, &mut g);
+        net.step(
+            [v[0] / net.scale[0], v[1] / net.scale[1]],
+            &mut h,
+            &mut c,
+            &mut g,
+        );
     }
     let dense = |w: &[f32], b: &[f32], x: &[f64]| -> Vec<f64> {
         w.chunks_exact(x.len())

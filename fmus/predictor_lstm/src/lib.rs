@@ -243,8 +243,8 @@ mod tests {
     fn serialisation_round_trip() {
         let net = LstmNet::from_file(&resources().join(WEIGHTS_FILE)).unwrap();
         // The shipped weights are F32: stored again as F32 they read back identically.
-        let bytes = net::serialize(&net.to_tensors(), &net.metadata(), safetensors::Dtype::F32)
-            .unwrap();
+        let bytes =
+            net::serialize(&net.to_tensors(), &net.metadata(), safetensors::Dtype::F32).unwrap();
         assert_eq!(net, LstmNet::from_bytes(&bytes, "round-trip").unwrap());
         // Values that F16 represents (rounded through it, read-out scaled into its range) read
         // back identically from F16 and from F32.

@@ -17,8 +17,16 @@ fn chain(tag: &str) -> InputChain {
     let noisy = [0.063, 2.39e-3];
     match tag {
         "clean" => InputChain::CLEAN,
-        "noisy" => InputChain { noise_std: noisy, eq21: false, omega_n: 0.8 },
-        _ => InputChain { noise_std: noisy, eq21: true, omega_n: 0.8 },
+        "noisy" => InputChain {
+            noise_std: noisy,
+            eq21: false,
+            omega_n: 0.8,
+        },
+        _ => InputChain {
+            noise_std: noisy,
+            eq21: true,
+            omega_n: 0.8,
+        },
     }
 }
 
@@ -57,14 +65,24 @@ fn every_shipped_set_is_chosen_by_its_chain() {
         preds.push(p);
     }
     // Three different networks.
-    assert!(preds[0] != preds[1] && preds[1] != preds[2] && preds[0] != preds[2], "{preds:?}");
+    assert!(
+        preds[0] != preds[1] && preds[1] != preds[2] && preds[0] != preds[2],
+        "{preds:?}"
+    );
 }
 
 #[test]
 fn chains_no_set_was_fitted_for_are_refused() {
     let res = resources();
     // Filtered but noise-free: no set.
-    check_refuses_chain::<LstmStream>(Some(&res), &[], &InputChain { eq21: true, ..InputChain::CLEAN });
+    check_refuses_chain::<LstmStream>(
+        Some(&res),
+        &[],
+        &InputChain {
+            eq21: true,
+            ..InputChain::CLEAN
+        },
+    );
     // Ten times the fitted noise: refused naming noise_heave.
     let mut c = chain("noisy_eq21");
     c.noise_std[0] *= 10.0;
@@ -73,7 +91,10 @@ fn chains_no_set_was_fitted_for_are_refused() {
         other => panic!("accepted: {:?}", other.map(|_| ())),
     }
     // Another Eq. 21 cut-off: refused naming omega_n.
-    let c = InputChain { omega_n: 1.2, ..chain("noisy_eq21") };
+    let c = InputChain {
+        omega_n: 1.2,
+        ..chain("noisy_eq21")
+    };
     match instantiate::<LstmStream>(Some(&res), 2.0, &chain_settings(&c)) {
         Err(ModelError::Error(m)) => assert!(m.contains("omega_n"), "{m}"),
         other => panic!("accepted: {:?}", other.map(|_| ())),
