@@ -11,11 +11,22 @@
   <Algorithm>fixedStep</Algorithm>
   <Simulators>
     <Simulator name="barge" source="resources/barge_motion.fmu"/>
-    <Simulator name="sensor" source="resources/sensor_filter.fmu" stepSize="0.1"/>
+    <!-- the measurement chain of sensor_noise.ssv, on the sensor and on the predictor's contract -->
+    <Simulator name="sensor" source="resources/sensor_filter.fmu" stepSize="0.1">
+      <InitialValues>
+        <InitialValue variable="noise_heave"><Real value="0.063"/></InitialValue>
+        <InitialValue variable="noise_pitch"><Real value="0.00239"/></InitialValue>
+        <InitialValue variable="omega_n"><Real value="0.8"/></InitialValue>
+      </InitialValues>
+    </Simulator>
     <Simulator name="predictor" source="resources/predictor_lstm.fmu" stepSize="0.1">
       <InitialValues>
+        <InitialValue variable="noise_heave"><Real value="0.063"/></InitialValue>
+        <InitialValue variable="noise_pitch"><Real value="0.00239"/></InitialValue>
+        <InitialValue variable="omega_n"><Real value="0.8"/></InitialValue>
         <InitialValue variable="horizon"><Real value="3.0"/></InitialValue>
         <InitialValue variable="sample_period"><Real value="0.1"/></InitialValue>
+        <InitialValue variable="input_filter"><Integer value="1"/></InitialValue>
       </InitialValues>
     </Simulator>
     <Simulator name="sahc_1" source="resources/sahc_cylinder.fmu">

@@ -150,17 +150,17 @@ fn salvage_restart_in_a_fresh_unpack_directory() {
 }
 
 /// The salvage system as an `.ssp` (packed by the CLI from
-/// `predictor_ar.ssd`, its `.ssv` files and the packaged FMUs) runs through the CLI.
+/// `predictor_kalman.ssd` (noisy, filtered input; the Kalman predictor has a model for it), its `.ssv` files and the packaged FMUs) runs through the CLI.
 #[test]
 fn salvage_ssp_packed_and_run_by_the_cli() {
     let Some(fmus) = fmu_dir() else { return };
-    if !fmus.join("predictor_ar.fmu").is_file() {
-        eprintln!("SKIPPED: predictor_ar.fmu not packaged");
+    if !fmus.join("predictor_kalman.fmu").is_file() {
+        eprintln!("SKIPPED: predictor_kalman.fmu not packaged");
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let ssp = dir.path().join("salvage.ssp");
-    let ssd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/predictor_ar.ssd");
+    let ssd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/predictor_kalman.ssd");
     let master = env!("CARGO_BIN_EXE_sahc-master");
     let o = std::process::Command::new(master)
         .arg("pack")

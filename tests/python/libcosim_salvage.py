@@ -3,13 +3,13 @@ same OSP file, same FMUs, same base step; compare the recorded series.
 
 Usage:
     libcosim_salvage.py <fmu-dir> <sahc-master> [--stop 120] [--settle 60]
-        [--predictor predictor_ar] [--rtol 1e-9] [--loop-rtol 5e-3] [--keep DIR]
+        [--predictor predictor_kalman] [--rtol 1e-9] [--loop-rtol 5e-3] [--keep DIR]
 
 <fmu-dir> holds the packaged FMUs (`cargo xtask package`), <sahc-master> is the master's
 binary. The system is examples/salvage/OspSystemStructure.xml (sensor and predictor at 0.1 s,
 barge, nine SAHC cylinders, slings and wreck at the 0.005 s base step) with the predictor's
-FMU swapped by `--predictor` (default predictor_ar, as predictor_ar.ssd does; predictor_lstm
-once its packaged FMU carries trained weights). The file is copied into a temporary directory
+FMU swapped by `--predictor` (default predictor_kalman, as predictor_kalman.ssd does; the
+predictor must have a model for the noisy, Eq. 21 filtered chain the file declares). The file is copied into a temporary directory
 with the FMUs under resources/ (its sources are relative), and both programs read that copy.
 Every base step is sampled.
 
@@ -180,7 +180,7 @@ def main():
     fmu_dir, master = args[0], args[1]
     stop = float(opt(args, "--stop", "120"))
     settle = float(opt(args, "--settle", "60"))
-    predictor = opt(args, "--predictor", "predictor_ar")
+    predictor = opt(args, "--predictor", "predictor_kalman")
     rtol = float(opt(args, "--rtol", "1e-9"))
     loop_rtol = float(opt(args, "--loop-rtol", "5e-3"))
     keep = opt(args, "--keep", None)

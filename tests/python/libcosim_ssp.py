@@ -11,7 +11,7 @@ conventions in orchestrator/README.md).
 
 <fmu-dir> holds the packaged FMUs (`cargo xtask package`), <sahc-master> is the master's
 binary. `sahc-master pack` packs examples/salvage/oracle.ssd (single rate: barge, nine SAHC
-cylinders, slings, wreck at 0.005 s) and predictor_ar.ssd (multi-rate: sensor and AR predictor
+cylinders, slings, wreck at 0.005 s) and predictor_kalman.ssd (multi-rate: sensor and Kalman predictor
 every 20 base steps) into .ssp archives in a temporary directory; both programs read the same
 archive. Checks, in this order:
 
@@ -36,7 +36,7 @@ archive. Checks, in this order:
    relative difference), not bounded. What remains is rounding: libcosim counts time in
    integer nanoseconds, the master as t0 + n*h, so the barge's wave is evaluated at times
    one ulp apart.
-   Multi-rate (predictor_ar.ssp, sensor and predictor every 20 base steps): the samples between
+   Multi-rate (predictor_kalman.ssp, sensor and predictor every 20 base steps): the samples between
    the decimated steps (n % 20 != 0) are listed apart. libcosim transfers a decimated
    simulator's outputs, and updates its observer's values, in the base step where its step ends;
    sahc-master publishes them there too (zero-order hold between). libcosim's lcm rule
@@ -62,7 +62,7 @@ H = 0.005
 RTOL = 1e-12
 SYSTEMS = {
     "oracle": ("oracle.ssd", 1),  # (source, decimation of the slowest simulator)
-    "multirate": ("predictor_ar.ssd", 20),
+    "multirate": ("predictor_kalman.ssd", 20),
 }
 
 

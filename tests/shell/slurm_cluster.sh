@@ -125,12 +125,12 @@ ms=$((($(date +%s%N) - t_start) / 1000000))
 printf 'cluster idle %d.%03d s after munged started (%s CPUs, one node, partition test)\n' \
     $((ms / 1000)) $((ms % 1000)) "$(nproc)"
 
-# the sweep: predictor_ar salvage system as one .ssp on the "shared" filesystem ($T/work),
+# the sweep: predictor_kalman salvage system as one .ssp on the "shared" filesystem ($T/work),
 # six seeds; case 5 runs longest so that it is still running when it is cancelled
 W="$T/work"
 mkdir -p "$W"
 cd "$W" || fail "cd $W"
-"$MASTER" pack "$REPO/examples/salvage/predictor_ar.ssd" --fmu-dir "$FMU_DIR" --output salvage.ssp \
+"$MASTER" pack "$REPO/examples/salvage/predictor_kalman.ssd" --fmu-dir "$FMU_DIR" --output salvage.ssp \
     || fail "sahc-master pack"
 write_sweep() { # write_sweep <file> <output folder>
     {

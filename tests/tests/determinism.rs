@@ -6,8 +6,8 @@
 //! * after checkpoint-and-restart (a run restarted from a checkpoint at 10 s writes exactly the
 //!   rows 10..20 s of the straight run).
 //!
-//! System: examples/salvage/predictor_ar.ssd — barge (seeded JONSWAP phases), sensor (seeded
-//! measurement noise), AR predictor, nine cylinders, slings, wreck; Fig. 4 preset 9 (Hs 5 m,
+//! System: examples/salvage/predictor_kalman.ssd — barge (seeded JONSWAP phases), sensor (seeded
+//! measurement noise), Kalman predictor, nine cylinders, slings, wreck; Fig. 4 preset 9 (Hs 5 m,
 //! Tp 16 s), 20 s at 0.005 s, every output of every instance recorded at every step. Four cases:
 //! seeds 1 and 2 (on `barge.seed` and `sensor.seed`) × SAHC / PHC. The SHA-256 of each result
 //! file is printed (docs/HARDENING.md records them; they hold for one build of the FMUs).
@@ -89,13 +89,13 @@ fn result_files_are_bit_identical_across_runs_threads_and_restart() {
     // system::load looks the FMUs up in SAHC_FMU_DIR (the packaged ones); every test in this
     // binary sets the same value.
     std::env::set_var("SAHC_FMU_DIR", ws.fmu_dir());
-    let system = ws.root.join("examples/salvage/predictor_ar.ssd");
+    let system = ws.root.join("examples/salvage/predictor_kalman.ssd");
     let dir = tempfile::tempdir().unwrap();
 
     // 1. sweep, 1 thread and 2 threads
     let one = run_sweep(&sweep_file(dir.path(), &system, "threads1"), 1);
     let two = run_sweep(&sweep_file(dir.path(), &system, "threads2"), 2);
-    println!("\nSHA-256 of the result CSVs (predictor_ar.ssd, preset 9, 20 s, all outputs):");
+    println!("\nSHA-256 of the result CSVs (predictor_kalman.ssd, preset 9, 20 s, all outputs):");
     for ((name, a), (_, b)) in one.iter().zip(&two) {
         let (ba, bb) = (bytes(a), bytes(b));
         assert!(ba.len() > 1_000_000, "{name}: {} bytes", ba.len());
