@@ -318,6 +318,11 @@ impl Execution {
     pub fn base_step(&self) -> f64 {
         self.h
     }
+    /// Which `do_step` calls are timed for the statistics (default: one in 16).
+    pub fn set_step_timing(&mut self, timing: crate::algorithm::StepTiming) {
+        self.algorithm.set_step_timing(timing);
+    }
+
     /// The algorithm (order, statistics, exchange buffers).
     pub fn algorithm(&self) -> &FixedStepAlgorithm {
         &self.algorithm
@@ -577,7 +582,7 @@ impl Execution {
         steps: u64,
         error: Option<String>,
     ) -> RunStats {
-        RunStats::new(
+        let mut st = RunStats::new(
             &self.names,
             self.algorithm.stats(),
             simulated_s,
@@ -586,7 +591,10 @@ impl Execution {
             self.algorithm.coupling_iterations,
             self.algorithm_name.clone(),
             error,
-        )
+        );
+        let counts: Vec<_> = self.slaves.iter().map(|s| s.log_counts()).collect();
+        st.set_log_counts(&counts);
+        st
     }
 
     /// Run to `n_end` writing into `recorder` and the stats file; on a mid-run failure, the

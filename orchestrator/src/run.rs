@@ -4,9 +4,9 @@
 //! the chosen algorithm, write the CSV and `<output>.stats.json` atomically, and optionally
 //! write or restart from a checkpoint.
 
-use crate::algorithm::{AlgorithmConfig, AlgorithmKind, StrongCoupling};
+use crate::algorithm::{AlgorithmConfig, AlgorithmKind, StepTiming, StrongCoupling};
 use crate::execution::{ExecError, Execution, Recording};
-use crate::fmu::FmuLibrary;
+use crate::fmu::{FmuLibrary, LogSettings, LogWriter};
 use crate::observer::csv::CsvRecorder;
 use crate::observer::stats::RunStats;
 use crate::slave::Slave;
@@ -41,6 +41,44 @@ pub struct RunOptions {
     pub checkpoint_file: Option<PathBuf>,
     /// Restart from this checkpoint.
     pub restart: Option<PathBuf>,
+    /// FMU logging (default off).
+    pub log: LogOptions,
+    /// Which `do_step` calls are timed for the statistics.
+    pub step_timing: StepTiming,
+}
+
+/// FMU logging of a run (the CLI's `--log [categories]` and `--log-file`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LogOptions {
+    /// Create the instances with logging on (`loggingOn = fmi2True`).
+    pub enabled: bool,
+    /// Switch on only these categories (`fmi2SetDebugLogging`); empty: all.
+    pub categories: Vec<String>,
+    /// Write the messages to this file instead of stderr.
+    pub file: Option<PathBuf>,
+}
+
+impl LogOptions {
+    /// The settings the instances are created with; opens (truncates) the log file.
+    pub fn settings(&self) -> Result<LogSettings, ExecError> {
+        if !self.enabled {
+            return Ok(LogSettings::default());
+        }
+        let writer: LogWriter = match &self.file {
+            None => std::sync::Arc::new(std::sync::Mutex::new(std::io::stderr())),
+            Some(f) => {
+                let w = std::fs::File::create(f).map_err(|e| {
+                    ExecError::Input(format!("log file {}: cannot create: {e}", f.display()))
+                })?;
+                std::sync::Arc::new(std::sync::Mutex::new(std::io::LineWriter::new(w)))
+            }
+        };
+        Ok(LogSettings {
+            enabled: true,
+            categories: self.categories.clone(),
+            writer: Some(writer),
+        })
+    }
 }
 
 impl RunOptions {
@@ -60,6 +98,8 @@ impl RunOptions {
             checkpoint_at: None,
             checkpoint_file: None,
             restart: None,
+            log: LogOptions::default(),
+            step_timing: StepTiming::default(),
         }
     }
 }
@@ -93,6 +133,15 @@ pub fn instantiate_cached(
     sys: &SystemStructure,
     libs: &mut BTreeMap<PathBuf, Arc<FmuLibrary>>,
 ) -> Result<Vec<Box<dyn Slave>>, ExecError> {
+    instantiate_logged(sys, libs, &LogSettings::default())
+}
+
+/// [`instantiate_cached`] with the given log settings for every instance.
+pub fn instantiate_logged(
+    sys: &SystemStructure,
+    libs: &mut BTreeMap<PathBuf, Arc<FmuLibrary>>,
+    log: &LogSettings,
+) -> Result<Vec<Box<dyn Slave>>, ExecError> {
     let mut slaves: Vec<Box<dyn Slave>> = Vec::with_capacity(sys.components.len());
     for c in &sys.components {
         let lib = match libs.get(&c.fmu) {
@@ -105,7 +154,7 @@ pub fn instantiate_cached(
             }
         };
         let s = lib
-            .instantiate(&c.name)
+            .instantiate_logged(&c.name, log)
             .map_err(|e| ExecError::Input(e.to_string()))?;
         slaves.push(Box::new(s));
     }
@@ -177,6 +226,7 @@ pub fn build(
     for (i, v, x) in &opts.sets {
         values.push((i.clone(), v.clone(), Value::String(x.clone())));
     }
+    exe.set_step_timing(opts.step_timing);
     exe.initialize(&values, Some(stop))?;
     Ok((exe, stop))
 }
@@ -185,7 +235,8 @@ pub fn build(
 /// is called now and then.
 pub fn run(opts: &RunOptions, progress: &mut dyn FnMut(f64, f64)) -> Result<RunStats, ExecError> {
     let sys = crate::system::load(&opts.system).map_err(|e| ExecError::Input(e.to_string()))?;
-    let slaves = instantiate(&sys)?;
+    let log = opts.log.settings()?;
+    let slaves = instantiate_logged(&sys, &mut BTreeMap::new(), &log)?;
     run_system(&sys, slaves, opts, progress)
 }
 

@@ -457,7 +457,8 @@ impl Model for BargeMotion {
     ) -> Result<(), ModelError> {
         let cfg = Self::read_config(values, self.resource_dir.as_deref())?;
         self.record = Some(Arc::new(cfg.build()?));
-        let msg = match &cfg.source {
+        let source = cfg.source.clone();
+        let msg = move || match &source {
             Source::Synthesis { sea, seed, duration_s, dt_s, rao_path, .. } => format!(
                 "JONSWAP Hs {} m, Tp {} s, gamma {}, seed {seed}, {duration_s} s at {dt_s} s (periodic), RAO {}",
                 sea.hs_m,
@@ -468,7 +469,7 @@ impl Model for BargeMotion {
             Source::Replay { series_path } => format!("replay {}", series_path.display()),
         };
         self.config = Some(cfg);
-        log.log(LogLevel::Ok, "logEvents", &msg);
+        log.log_with(LogLevel::Ok, "logEvents", &msg);
         if let Some(Record::Replay(r)) = self.record.as_deref() {
             if r.wave_m.is_none() {
                 log.log(

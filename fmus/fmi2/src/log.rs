@@ -62,6 +62,9 @@ pub struct Logger {
     undeclared: bool,
     /// Worst status logged since [`Logger::begin_call`] (turns an OK return into fmi2Warning).
     worst: fmi2Status,
+    /// Some category (or the undeclared ones) is enabled: without it, only Discard/Error/Fatal
+    /// messages are forwarded and [`Logger::would_forward`] needs no name look-up.
+    any_enabled: bool,
 }
 
 impl Logger {
@@ -80,6 +83,7 @@ impl Logger {
             enabled,
             undeclared: logging_on,
             worst: fmi2OK,
+            any_enabled: logging_on,
         }
     }
 
@@ -104,6 +108,7 @@ impl Logger {
         if names.is_empty() {
             self.enabled.iter_mut().for_each(|e| *e = on);
             self.undeclared = on;
+            self.any_enabled = on;
             return Ok(());
         }
         let mut idx = Vec::with_capacity(names.len());
@@ -123,6 +128,7 @@ impl Logger {
                 *e = on;
             }
         }
+        self.any_enabled = self.undeclared || self.enabled.iter().any(|&e| e);
         Ok(())
     }
 
@@ -142,9 +148,24 @@ impl Logger {
 
     /// Would a message of this status and category be forwarded?
     pub fn would_forward(&self, status: fmi2Status, category: &str) -> bool {
+        if self.callbacks.logger.is_none() {
+            // nothing receives it: the message would only go to the orphan record
+            return status >= fmi2Discard;
+        }
         status >= fmi2Discard
-            || self.is_enabled(category)
-            || self.is_enabled(status_category(status))
+            || (self.any_enabled
+                && (self.is_enabled(category) || self.is_enabled(status_category(status))))
+    }
+
+    /// Record the status of a message and, only if it will be forwarded, format and forward it
+    /// (a message that nobody receives costs no formatting).
+    pub fn message_with(&mut self, status: fmi2Status, category: &str, msg: &dyn Fn() -> String) {
+        if status > self.worst && status != fmi2Pending {
+            self.worst = status;
+        }
+        if self.would_forward(status, category) {
+            self.emit(status, category, &msg());
+        }
     }
 
     /// Record and (per the policy) forward a message.
@@ -184,6 +205,9 @@ impl Logger {
 impl Log for Logger {
     fn log(&mut self, level: LogLevel, category: &str, message: &str) {
         self.message(level_status(level), category, message);
+    }
+    fn log_with(&mut self, level: LogLevel, category: &str, message: &dyn Fn() -> String) {
+        self.message_with(level_status(level), category, message);
     }
 }
 

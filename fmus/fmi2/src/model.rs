@@ -134,12 +134,20 @@ pub enum LogLevel {
 pub trait Log {
     /// `category` must be one declared in the model description (e.g. "logEvents").
     fn log(&mut self, level: LogLevel, category: &str, message: &str);
+
+    /// As [`Log::log`], but the message is only formatted if it will be forwarded to the
+    /// importer (its category is switched on, or its level is Discard or worse). Use it for
+    /// messages that carry numbers: with logging off they cost nothing but the status record.
+    fn log_with(&mut self, level: LogLevel, category: &str, message: &dyn Fn() -> String) {
+        self.log(level, category, &message());
+    }
 }
 
 /// A log sink that drops everything (for tests and for in-process use of models).
 pub struct NoLog;
 impl Log for NoLog {
     fn log(&mut self, _level: LogLevel, _category: &str, _message: &str) {}
+    fn log_with(&mut self, _level: LogLevel, _category: &str, _message: &dyn Fn() -> String) {}
 }
 
 /// What a model sees at instantiation.

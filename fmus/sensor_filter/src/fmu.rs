@@ -287,14 +287,12 @@ impl Model for SensorFilter {
     ) -> Result<(), ModelError> {
         let p = Self::read_params(values)?;
         Self::inputs(values)?;
-        log.log(
-            LogLevel::Ok,
-            "logEvents",
-            &format!(
+        log.log_with(LogLevel::Ok, "logEvents", &|| {
+            format!(
                 "sensor: T = {} s, noise {} m / {} rad, omega_n {} rad/s, estimator {:?}",
                 p.sample_period_s, p.noise_std[0], p.noise_std[1], p.omega_n, p.estimator
-            ),
-        );
+            )
+        });
         self.sensor = Some(Sensor::new(p, t));
         self.write(values, t);
         Ok(())

@@ -109,11 +109,9 @@ impl SlingSet {
         values.set_real(vr::MOMENT, l.moment_n_m);
         values.set_real(vr::MAX_TENSION, l.max_tension_n);
         if slack && !self.any_slack {
-            log.log(
-                LogLevel::Warning,
-                "logPhysics",
-                &format!("a sling went slack at t = {t}"),
-            );
+            log.log_with(LogLevel::Warning, "logPhysics", &|| {
+                format!("a sling went slack at t = {t}")
+            });
         }
         self.any_slack = slack;
         Ok(())

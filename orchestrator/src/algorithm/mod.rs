@@ -198,12 +198,73 @@ impl AlgorithmError {
     }
 }
 
-/// Per-instance step-time statistics (wall clock around `do_step`).
+/// Per-instance step-time statistics (wall clock around `do_step`, on the steps that
+/// [`StepTiming`] times).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepStats {
+    /// `do_step` calls.
     pub steps: u64,
+    /// Of those, the ones timed.
+    #[serde(default)]
+    pub timed: u64,
+    /// Wall time of the timed calls [ns].
     pub total_ns: u64,
+    /// Longest timed call [ns].
     pub max_ns: u64,
+}
+
+impl StepStats {
+    /// Mean time of one `do_step` [ns] (over the timed calls; 0 if none was timed).
+    pub fn mean_ns(&self) -> f64 {
+        if self.timed > 0 {
+            self.total_ns as f64 / self.timed as f64
+        } else {
+            0.0
+        }
+    }
+
+    /// Estimated total time in `do_step` over all calls [ns]: the mean times the calls.
+    pub fn estimated_total_ns(&self) -> f64 {
+        self.mean_ns() * self.steps as f64
+    }
+}
+
+/// Which `do_step` calls are timed (two clock reads each) for the per-instance statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StepTiming {
+    /// None: the statistics give call counts only.
+    Off,
+    /// Every k-th call of each instance (k ≥ 1); the mean and total are estimated from them,
+    /// the maximum is that of the timed calls.
+    Sampled(u32),
+    /// Every call.
+    Every,
+}
+
+impl Default for StepTiming {
+    /// One call in 16: the clock costs about 1/8 of a clock read per step, and the mean over
+    /// a run of thousands of steps is as good as the exact one.
+    fn default() -> Self {
+        StepTiming::Sampled(16)
+    }
+}
+
+impl std::str::FromStr for StepTiming {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "off" => Ok(StepTiming::Off),
+            "every" => Ok(StepTiming::Every),
+            _ => match s.parse::<u32>() {
+                Ok(0) => Ok(StepTiming::Off),
+                Ok(1) => Ok(StepTiming::Every),
+                Ok(k) => Ok(StepTiming::Sampled(k)),
+                Err(_) => Err(format!(
+                    "step timing {s:?}: expected off, every, or a number k (time every k-th step)"
+                )),
+            },
+        }
+    }
 }
 
 /// The exchange buffers: latest outputs read, by type. Part of a checkpoint.
@@ -262,6 +323,10 @@ pub struct FixedStepAlgorithm {
     exchange: Exchange,
     states: Vec<Option<StateHandle>>,
     stats: Vec<StepStats>,
+    /// Time every `time_every`-th `do_step` of each instance (0: none).
+    time_every: u64,
+    /// Per instance: calls left until the next timed one (a count-down, no division).
+    time_countdown: Vec<u64>,
     /// Total strong-coupling iterations (for reports).
     pub coupling_iterations: u64,
 }
@@ -414,6 +479,8 @@ impl FixedStepAlgorithm {
             exchange: Exchange::default(),
             states: vec![None; n],
             stats: vec![StepStats::default(); n],
+            time_every: 16,
+            time_countdown: vec![0; n],
             coupling_iterations: 0,
         };
         alg.layout();
@@ -607,6 +674,16 @@ impl FixedStepAlgorithm {
         &self.stats
     }
 
+    /// Which `do_step` calls are timed (default [`StepTiming::Sampled`]`(16)`).
+    pub fn set_step_timing(&mut self, timing: StepTiming) {
+        self.time_every = match timing {
+            StepTiming::Off => 0,
+            StepTiming::Sampled(k) => k.max(1) as u64,
+            StepTiming::Every => 1,
+        };
+        self.time_countdown.iter_mut().for_each(|c| *c = 0);
+    }
+
     /// Largest decimation (the stop time is rounded up to a multiple of it).
     pub fn max_decimation(&self) -> u64 {
         self.decimation.iter().copied().max().unwrap_or(1)
@@ -660,9 +737,16 @@ impl FixedStepAlgorithm {
             p.bool_in.buf[k] = ex.booleans[p.bool_in.src[k]];
         }
         let s = &mut slaves[i];
-        s.set_real(&p.real_in.vrs, &p.real_in.buf)?;
-        s.set_integer(&p.int_in.vrs, &p.int_in.buf)?;
-        s.set_boolean(&p.bool_in.vrs, &p.bool_in.buf)
+        if !p.real_in.vrs.is_empty() {
+            s.set_real(&p.real_in.vrs, &p.real_in.buf)?;
+        }
+        if !p.int_in.vrs.is_empty() {
+            s.set_integer(&p.int_in.vrs, &p.int_in.buf)?;
+        }
+        if !p.bool_in.vrs.is_empty() {
+            s.set_boolean(&p.bool_in.vrs, &p.bool_in.buf)?;
+        }
+        Ok(())
     }
 
     fn set_inputs(
@@ -678,18 +762,25 @@ impl FixedStepAlgorithm {
         let p = &self.ports[i];
         let s = &mut slaves[i];
         let ex = &mut self.exchange;
-        s.get_real(
-            &p.real_out,
-            &mut ex.reals[p.real_at..p.real_at + p.real_out.len()],
-        )?;
-        s.get_integer(
-            &p.int_out,
-            &mut ex.integers[p.int_at..p.int_at + p.int_out.len()],
-        )?;
-        s.get_boolean(
-            &p.bool_out,
-            &mut ex.booleans[p.bool_at..p.bool_at + p.bool_out.len()],
-        )
+        if !p.real_out.is_empty() {
+            s.get_real(
+                &p.real_out,
+                &mut ex.reals[p.real_at..p.real_at + p.real_out.len()],
+            )?;
+        }
+        if !p.int_out.is_empty() {
+            s.get_integer(
+                &p.int_out,
+                &mut ex.integers[p.int_at..p.int_at + p.int_out.len()],
+            )?;
+        }
+        if !p.bool_out.is_empty() {
+            s.get_boolean(
+                &p.bool_out,
+                &mut ex.booleans[p.bool_at..p.bool_at + p.bool_out.len()],
+            )?;
+        }
+        Ok(())
     }
 
     fn step_one(
@@ -700,13 +791,31 @@ impl FixedStepAlgorithm {
         t: f64,
         h: f64,
     ) -> Result<(), AlgorithmError> {
-        let t_start = Instant::now();
-        let r = slaves[i].do_step(t, h);
-        let dt = t_start.elapsed().as_nanos() as u64;
-        let st = &mut self.stats[i];
-        st.steps += 1;
-        st.total_ns += dt;
-        st.max_ns = st.max_ns.max(dt);
+        self.stats[i].steps += 1;
+        let timed = match self.time_countdown.get_mut(i) {
+            Some(c) if self.time_every != 0 => {
+                if *c == 0 {
+                    *c = self.time_every - 1;
+                    true
+                } else {
+                    *c -= 1;
+                    false
+                }
+            }
+            _ => false,
+        };
+        let r = if timed {
+            let t_start = Instant::now();
+            let r = slaves[i].do_step(t, h);
+            let dt = t_start.elapsed().as_nanos() as u64;
+            let st = &mut self.stats[i];
+            st.timed += 1;
+            st.total_ns += dt;
+            st.max_ns = st.max_ns.max(dt);
+            r
+        } else {
+            slaves[i].do_step(t, h)
+        };
         match r {
             Ok(StepOutcome::Complete) => Ok(()),
             Ok(StepOutcome::Discard) => Err(AlgorithmError::Discard {
@@ -781,7 +890,7 @@ impl FixedStepAlgorithm {
         match self.config.kind {
             AlgorithmKind::Jacobi => {
                 for u in 0..self.plan.len() {
-                    if self.plan[u].strong || n % self.plan[u].decimation != 0 {
+                    if self.plan[u].strong || !due(n, self.plan[u].decimation) {
                         continue;
                     }
                     let i = self.plan[u].members[0];
@@ -796,7 +905,7 @@ impl FixedStepAlgorithm {
                 // (whose outputs are read after every unit has stepped).
                 for u in 0..self.plan.len() {
                     let d = self.plan[u].decimation;
-                    if n % d != 0 {
+                    if !due(n, d) {
                         continue;
                     }
                     if self.plan[u].strong {
@@ -809,7 +918,7 @@ impl FixedStepAlgorithm {
                 // A decimated slave publishes when its step has ended in time (libcosim's
                 // `fixed_step_algorithm` transfers at the same point).
                 for u in 0..self.plan.len() {
-                    if self.plan[u].strong || (n + 1) % self.plan[u].decimation != 0 {
+                    if self.plan[u].strong || !due(n + 1, self.plan[u].decimation) {
                         continue;
                     }
                     let i = self.plan[u].members[0];
@@ -825,7 +934,7 @@ impl FixedStepAlgorithm {
                 for u in 0..self.plan.len() {
                     let d = self.plan[u].decimation;
                     if self.plan[u].strong {
-                        if n % d == 0 {
+                        if due(n, d) {
                             self.step_group(slaves, u, n, t, h)?;
                         }
                         continue;
@@ -836,13 +945,13 @@ impl FixedStepAlgorithm {
                         time: t,
                         source: e,
                     };
-                    if n % d == 0 {
+                    if due(n, d) {
                         self.set_inputs(slaves, i, false).map_err(err)?;
                         self.step_one(slaves, i, n, t, h * d as f64)?;
                     }
                     // published in the base step that ends where its own step ends, so
                     // that no one sees a value before its time
-                    if (n + 1) % d == 0 {
+                    if due(n + 1, d) {
                         self.get_outputs(slaves, i).map_err(err)?;
                     }
                 }
@@ -956,6 +1065,12 @@ impl FixedStepAlgorithm {
             tolerance: worst.2,
         })
     }
+}
+
+/// `n % d == 0`, without the division for the common `d == 1`.
+#[inline]
+fn due(n: u64, d: u64) -> bool {
+    d == 1 || n % d == 0
 }
 
 /// Resolve a variable by name for connection or recording; names the instance and model.

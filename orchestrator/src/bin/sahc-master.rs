@@ -72,6 +72,16 @@ enum Cmd {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// FMU logging on (off by default): all categories, or the comma-separated ones given.
+        /// Messages go to stderr (or --log-file) as they arrive, with the instance name.
+        #[arg(long, num_args = 0..=1, default_missing_value = "", value_name = "CATEGORIES")]
+        log: Option<String>,
+        /// Write FMU log messages to this file instead of stderr (implies --log).
+        #[arg(long)]
+        log_file: Option<PathBuf>,
+        /// Time `off`, `every` step, or every k-th step of each instance for the statistics.
+        #[arg(long, default_value = "16")]
+        step_timing: String,
     },
     /// Pack an .ssd, the .ssv files it binds and its FMUs into an .ssp archive.
     Pack {
@@ -147,6 +157,9 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             checkpoint_file,
             restart,
             quiet,
+            log,
+            log_file,
+            step_timing,
         } => {
             let mut o = RunOptions::new(system, output);
             o.stop = stop;
@@ -182,6 +195,17 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
             o.checkpoint_at = checkpoint_at;
             o.checkpoint_file = checkpoint_file;
             o.restart = restart;
+            o.log.enabled = log.is_some() || log_file.is_some();
+            o.log.categories = log
+                .unwrap_or_default()
+                .split(',')
+                .map(|c| c.trim().to_string())
+                .filter(|c| !c.is_empty())
+                .collect();
+            o.log.file = log_file;
+            o.step_timing = step_timing
+                .parse()
+                .map_err(|e: String| bad(anyhow::anyhow!("--step-timing: {e}")))?;
             let bar = if quiet {
                 indicatif::ProgressBar::hidden()
             } else {
@@ -211,6 +235,9 @@ fn real_main(cli: Cli) -> Result<(), Fail> {
                 stats.real_time_factor,
                 stats.master_overhead_per_step_us
             );
+            for line in stats.log_summary() {
+                eprintln!("sahc-master: {line}");
+            }
             Ok(())
         }
         Cmd::Pack {

@@ -9,6 +9,7 @@
 
 pub mod ffi;
 
+pub use crate::slave::LogCounts;
 use crate::slave::{check_len, LogMessage, Slave, SlaveError, StateHandle, StepOutcome};
 use ffi::*;
 use modeldesc::ModelDescription;
@@ -222,9 +223,18 @@ impl FmuLibrary {
         &self.api
     }
 
-    /// Create a Co-Simulation instance named `instance`.
+    /// Create a Co-Simulation instance named `instance`, logging off (`loggingOn = fmi2False`).
     pub fn instantiate(self: &Arc<Self>, instance: &str) -> Result<FmuSlave, FmuError> {
-        FmuSlave::new(self.clone(), instance)
+        FmuSlave::new(self.clone(), instance, &LogSettings::default())
+    }
+
+    /// Create an instance with the given log settings.
+    pub fn instantiate_logged(
+        self: &Arc<Self>,
+        instance: &str,
+        log: &LogSettings,
+    ) -> Result<FmuSlave, FmuError> {
+        FmuSlave::new(self.clone(), instance, log)
     }
 }
 
@@ -268,13 +278,105 @@ fn resolve(lib: &libloading::Library, file: &Path) -> Result<Fmi2Api, FmuError> 
     })
 }
 
-/// Per-instance log buffer; its address is the FMI `componentEnvironment`.
-struct LogSink {
-    messages: Mutex<Vec<LogMessage>>,
+/// A writer shared by the instances that echo their log messages (stderr or a log file).
+pub type LogWriter = Arc<Mutex<dyn std::io::Write + Send>>;
+
+/// What the FMUs are asked to log and where their messages go.
+///
+/// Off by default: instances are created with `loggingOn = fmi2False` (as fmpy and libcosim
+/// do), so an FMU forwards only Discard/Error/Fatal messages, which are counted and attached
+/// to the error of the failing call. With `enabled`, the FMU is created with
+/// `loggingOn = fmi2True`, or, when `categories` are given, its listed categories are
+/// switched on with `fmi2SetDebugLogging`; every message is then written to `writer` as it
+/// arrives, one line `instance [status] category: message`.
+#[derive(Clone, Default)]
+pub struct LogSettings {
+    pub enabled: bool,
+    /// Categories to switch on (empty: all of them).
+    pub categories: Vec<String>,
+    /// Where messages are written as they arrive (`None`: counted and kept for error reports).
+    pub writer: Option<LogWriter>,
 }
 
-/// Most messages kept per instance between drains (older ones are dropped).
-const LOG_CAP: usize = 1000;
+/// Per-instance log sink; its address is the FMI `componentEnvironment`. Bounded and O(1) per
+/// message: counters, the last [`LOG_KEEP`] messages in a ring (for error reports), and the
+/// optional echo to a writer.
+struct LogSink {
+    instance: String,
+    recent: Mutex<std::collections::VecDeque<LogMessage>>,
+    counts: [std::sync::atomic::AtomicU64; 4],
+    writer: Option<LogWriter>,
+}
+
+/// Most messages kept per instance for error reports (older ones are dropped).
+const LOG_KEEP: usize = 16;
+
+fn status_word(status: i32) -> &'static str {
+    match status {
+        FMI2_OK => "ok",
+        FMI2_WARNING => "warning",
+        FMI2_DISCARD => "discard",
+        FMI2_ERROR => "error",
+        FMI2_FATAL => "fatal",
+        _ => "pending",
+    }
+}
+
+impl LogSink {
+    fn new(instance: &str, writer: Option<LogWriter>) -> LogSink {
+        LogSink {
+            instance: instance.to_string(),
+            recent: Mutex::new(std::collections::VecDeque::with_capacity(LOG_KEEP)),
+            counts: Default::default(),
+            writer,
+        }
+    }
+
+    fn receive(&self, status: i32, category: &str, message: &str) {
+        use std::sync::atomic::Ordering::Relaxed;
+        let k = match status {
+            FMI2_WARNING => 1,
+            FMI2_DISCARD => 2,
+            FMI2_ERROR | FMI2_FATAL => 3,
+            _ => 0,
+        };
+        self.counts[k].fetch_add(1, Relaxed);
+        if let Some(w) = &self.writer {
+            if let Ok(mut w) = w.lock() {
+                // a closed stderr or a full disk must not stop the run
+                let _ = writeln!(
+                    w,
+                    "{} [{}] {}: {}",
+                    self.instance,
+                    status_word(status),
+                    category,
+                    message
+                );
+            }
+        }
+        if let Ok(mut v) = self.recent.lock() {
+            if v.len() >= LOG_KEEP {
+                v.pop_front();
+            }
+            v.push_back(LogMessage {
+                status,
+                category: category.to_string(),
+                message: message.to_string(),
+            });
+        }
+    }
+
+    fn counts(&self) -> LogCounts {
+        use std::sync::atomic::Ordering::Relaxed;
+        LogCounts {
+            info: self.counts[0].load(Relaxed),
+            warnings: self.counts[1].load(Relaxed),
+            discards: self.counts[2].load(Relaxed),
+            errors: self.counts[3].load(Relaxed),
+            warning_returns: 0,
+        }
+    }
+}
 
 /// Called by the C shim with a formatted message. Never unwinds into C.
 #[no_mangle]
@@ -291,25 +393,15 @@ pub extern "C" fn sahc_master_log_sink(
         }
         // SAFETY: env is the address of a LogSink boxed by FmuSlave, alive while the instance is.
         let sink = unsafe { &*(env as *const LogSink) };
-        let cstr = |p: *const c_char| -> String {
+        let cstr = |p: *const c_char| -> std::borrow::Cow<'_, str> {
             if p.is_null() {
-                String::new()
+                std::borrow::Cow::Borrowed("")
             } else {
-                // SAFETY: FMI strings are NUL-terminated.
-                unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+                // SAFETY: FMI strings are NUL-terminated and live for the callback.
+                unsafe { CStr::from_ptr(p) }.to_string_lossy()
             }
         };
-        let msg = LogMessage {
-            status,
-            category: cstr(category),
-            message: cstr(message),
-        };
-        if let Ok(mut v) = sink.messages.lock() {
-            if v.len() >= LOG_CAP {
-                v.remove(0);
-            }
-            v.push(msg);
-        }
+        sink.receive(status, &cstr(category), &cstr(message));
     });
 }
 
@@ -324,6 +416,8 @@ pub struct FmuSlave {
     /// Set after an fmi2Fatal: only fmi2FreeInstance is allowed then.
     poisoned: bool,
     bool_buf: Vec<fmi2Boolean>,
+    /// Calls that returned fmi2Warning.
+    warning_returns: u64,
 }
 
 // An FMI instance may be moved between threads as long as calls do not overlap (FMI 2.0
@@ -331,16 +425,23 @@ pub struct FmuSlave {
 unsafe impl Send for FmuSlave {}
 
 impl FmuSlave {
-    fn new(lib: Arc<FmuLibrary>, instance: &str) -> Result<FmuSlave, FmuError> {
+    fn new(lib: Arc<FmuLibrary>, instance: &str, log: &LogSettings) -> Result<FmuSlave, FmuError> {
         let name_c = CString::new(instance).map_err(|_| FmuError::InstanceName {
             file: lib.source.clone(),
             instance: instance.into(),
         })?;
         let guid = CString::new(lib.md.guid.clone()).unwrap_or_default();
         let res = CString::new(file_uri(&lib.root.join("resources"))).unwrap_or_default();
-        let sink = Box::new(LogSink {
-            messages: Mutex::new(Vec::new()),
-        });
+        let sink = Box::new(LogSink::new(instance, log.writer.clone()));
+        let mut cats = Vec::with_capacity(log.categories.len());
+        for c in &log.categories {
+            cats.push(CString::new(c.as_str()).map_err(|_| FmuError::Instantiate {
+                file: lib.source.clone(),
+                instance: instance.into(),
+                messages: vec![format!("log category {c:?} contains a NUL byte")],
+            })?);
+        }
+        let logging_on = log.enabled && cats.is_empty();
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(sahc_master_fmi2_logger),
             allocateMemory: Some(calloc),
@@ -358,12 +459,12 @@ impl FmuSlave {
                 res.as_ptr(),
                 &*callbacks,
                 0,
-                1,
+                logging_on as fmi2Boolean,
             )
         };
         if c.is_null() {
             let messages = sink
-                .messages
+                .recent
                 .lock()
                 .map(|v| v.iter().map(|m| m.message.clone()).collect())
                 .unwrap_or_default();
@@ -373,7 +474,7 @@ impl FmuSlave {
                 messages,
             });
         }
-        Ok(FmuSlave {
+        let slave = FmuSlave {
             lib,
             name: instance.into(),
             c,
@@ -382,7 +483,39 @@ impl FmuSlave {
             states: Vec::new(),
             poisoned: false,
             bool_buf: Vec::new(),
-        })
+            warning_returns: 0,
+        };
+        if log.enabled && !cats.is_empty() {
+            let ptrs: Vec<fmi2String> = cats.iter().map(|c| c.as_ptr()).collect();
+            // SAFETY: live instance; `ptrs` holds cats.len() NUL-terminated strings alive
+            // across the call.
+            let s = unsafe {
+                (slave.lib.api.set_debug_logging)(slave.c, 1, ptrs.len(), ptrs.as_ptr())
+            };
+            if s != FMI2_OK && s != FMI2_WARNING {
+                let messages = slave.recent_messages();
+                return Err(FmuError::Instantiate {
+                    file: slave.lib.source.clone(),
+                    instance: instance.into(),
+                    messages: std::iter::once(format!(
+                        "fmi2SetDebugLogging({}) returned {}",
+                        log.categories.join(", "),
+                        status_name(s)
+                    ))
+                    .chain(messages)
+                    .collect(),
+                });
+            }
+        }
+        Ok(slave)
+    }
+
+    /// Log messages and warning returns of this instance so far.
+    pub fn log_counts(&self) -> LogCounts {
+        LogCounts {
+            warning_returns: self.warning_returns,
+            ..self.sink.counts()
+        }
     }
 
     /// The library this instance came from.
@@ -397,7 +530,7 @@ impl FmuSlave {
 
     fn recent_messages(&self) -> Vec<String> {
         self.sink
-            .messages
+            .recent
             .lock()
             .map(|v| {
                 v.iter()
@@ -412,7 +545,11 @@ impl FmuSlave {
 
     fn check(&mut self, call: &'static str, s: fmi2Status) -> Result<(), SlaveError> {
         match s {
-            FMI2_OK | FMI2_WARNING => Ok(()),
+            FMI2_OK => Ok(()),
+            FMI2_WARNING => {
+                self.warning_returns += 1;
+                Ok(())
+            }
             other => {
                 if other == FMI2_FATAL {
                     self.poisoned = true;
@@ -766,9 +903,12 @@ impl Slave for FmuSlave {
     }
     fn take_log(&mut self) -> Vec<LogMessage> {
         self.sink
-            .messages
+            .recent
             .lock()
-            .map(|mut v| std::mem::take(&mut *v))
+            .map(|mut v| v.drain(..).collect())
             .unwrap_or_default()
+    }
+    fn log_counts(&self) -> LogCounts {
+        FmuSlave::log_counts(self)
     }
 }

@@ -1,9 +1,11 @@
-//! Run statistics: per-instance step time (wall clock around `do_step`) and the real-time
-//! factor, written as JSON to `<output>.stats.json` (atomically).
+//! Run statistics: per-instance step time (wall clock around `do_step`, on the calls that
+//! [`crate::algorithm::StepTiming`] times), log warnings and errors per instance, and the
+//! real-time factor, written as JSON to `<output>.stats.json` (atomically).
 
 use super::atomic::AtomicFile;
 use super::ObserverError;
 use crate::algorithm::StepStats;
+use crate::slave::LogCounts;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -12,9 +14,14 @@ use std::path::{Path, PathBuf};
 pub struct InstanceStats {
     pub instance: String,
     pub steps: u64,
+    /// Steps whose time was measured (`mean_us`, `max_us` and `total_s` come from them).
+    pub timed_steps: u64,
+    /// Time in `do_step` [s]: the mean of the timed steps times `steps`.
     pub total_s: f64,
     pub mean_us: f64,
     pub max_us: f64,
+    /// Log messages by status and calls that returned fmi2Warning.
+    pub log: LogCounts,
 }
 
 /// Statistics of a run.
@@ -27,7 +34,8 @@ pub struct RunStats {
     /// simulated / wall (> 1 is faster than real time).
     pub real_time_factor: f64,
     pub base_steps: u64,
-    /// Wall time per base step not spent inside `do_step` (master overhead incl. get/set) [µs].
+    /// Wall time per base step not spent inside `do_step` (master overhead incl. get/set) [µs];
+    /// 0 when the steps were not timed.
     pub master_overhead_per_step_us: f64,
     pub coupling_iterations: u64,
     pub algorithm: String,
@@ -53,16 +61,15 @@ impl RunStats {
             .map(|(n, s)| InstanceStats {
                 instance: n.clone(),
                 steps: s.steps,
-                total_s: s.total_ns as f64 * 1e-9,
-                mean_us: if s.steps > 0 {
-                    s.total_ns as f64 * 1e-3 / s.steps as f64
-                } else {
-                    0.0
-                },
+                timed_steps: s.timed,
+                total_s: s.estimated_total_ns() * 1e-9,
+                mean_us: s.mean_ns() * 1e-3,
                 max_us: s.max_ns as f64 * 1e-3,
+                log: LogCounts::default(),
             })
             .collect();
         let in_steps: f64 = instances.iter().map(|i| i.total_s).sum();
+        let all_timed = instances.iter().all(|i| i.steps == 0 || i.timed_steps > 0);
         RunStats {
             simulated_s,
             wall_s,
@@ -72,7 +79,7 @@ impl RunStats {
                 f64::INFINITY
             },
             base_steps,
-            master_overhead_per_step_us: if base_steps > 0 {
+            master_overhead_per_step_us: if base_steps > 0 && all_timed {
                 (wall_s - in_steps).max(0.0) * 1e6 / base_steps as f64
             } else {
                 0.0
@@ -82,6 +89,30 @@ impl RunStats {
             instances,
             error,
         }
+    }
+
+    /// Set the log counts of each instance (in the order of `instances`).
+    pub fn set_log_counts(&mut self, counts: &[LogCounts]) {
+        for (i, c) in self.instances.iter_mut().zip(counts) {
+            i.log = *c;
+        }
+    }
+
+    /// One line per instance that logged warnings or errors, or returned fmi2Warning; empty
+    /// when none did.
+    pub fn log_summary(&self) -> Vec<String> {
+        self.instances
+            .iter()
+            .filter(|i| {
+                i.log.warnings + i.log.discards + i.log.errors + i.log.warning_returns > 0
+            })
+            .map(|i| {
+                format!(
+                    "{}: {} warning message(s), {} discard, {} error message(s), {} call(s) returned fmi2Warning",
+                    i.instance, i.log.warnings, i.log.discards, i.log.errors, i.log.warning_returns
+                )
+            })
+            .collect()
     }
 
     /// `<output>.stats.json` beside the result file.

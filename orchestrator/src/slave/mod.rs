@@ -33,6 +33,22 @@ pub struct LogMessage {
     pub message: String,
 }
 
+/// Numbers of log messages an instance sent, by status, and of calls that returned
+/// `fmi2Warning`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct LogCounts {
+    /// Messages with status fmi2OK (or fmi2Pending).
+    pub info: u64,
+    /// Messages with status fmi2Warning.
+    pub warnings: u64,
+    /// Messages with status fmi2Discard.
+    pub discards: u64,
+    /// Messages with status fmi2Error or fmi2Fatal.
+    pub errors: u64,
+    /// Calls that returned fmi2Warning.
+    pub warning_returns: u64,
+}
+
 /// Error from one slave call. Every variant names the instance and the call.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SlaveError {
@@ -141,6 +157,11 @@ pub trait Slave: Send {
     /// Messages logged since the last call (drains the buffer).
     fn take_log(&mut self) -> Vec<LogMessage> {
         Vec::new()
+    }
+
+    /// Log messages by status and warning returns so far (for the run statistics).
+    fn log_counts(&self) -> LogCounts {
+        LogCounts::default()
     }
 }
 
