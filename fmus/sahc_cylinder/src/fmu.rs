@@ -77,6 +77,11 @@ pub struct SahcCylinder {
     pub last_sample: Option<u64>,
     stroke_flag: bool,
     valve_flag: bool,
+    /// Eq. 15 expanded about the last anchor point; re-anchored at the start of a sub-step
+    /// when the piston has left its range ([`physics::GasExpansion::covers`]). Part of the
+    /// state, so the sub-steps do not depend on where the communication steps start.
+    #[serde(default)]
+    gas: Option<physics::GasExpansion>,
 }
 
 impl SahcCylinder {
@@ -100,6 +105,7 @@ impl SahcCylinder {
             last_sample: None,
             stroke_flag: false,
             valve_flag: false,
+            gas: None,
         }
     }
 
@@ -113,24 +119,40 @@ impl SahcCylinder {
         tension_n: f64,
     ) -> (bool, bool) {
         let x_ref = physics::compensation_reference(heave_ref_m, pitch_ref_rad, self.x_position_m);
+        self.advance_to_reference(t_end_s, x_ref, tension_n)
+    }
+
+    /// [`Self::advance`] with the compensation reference x_c,ref [m] given.
+    pub fn advance_to_reference(&mut self, t_end_s: f64, x_ref: f64, tension_n: f64) -> (bool, bool) {
         let mut stroke = false;
         let mut valve = self.params.mode == Mode::Active && self.pid_state.saturated;
         while let Some(s) = self.grid.next(t_end_s) {
-            if self.params.mode == Mode::Active
-                && s.at_grid
-                && s.start_n % self.ratio == 0
-                && self.last_sample != Some(s.start_n)
-            {
+            let gas = match self.gas {
+                Some(g) if g.covers(self.state.x_m) => g,
+                _ => {
+                    let g = physics::GasExpansion::at(&self.params, self.state.x_m);
+                    self.gas = Some(g);
+                    g
+                }
+            };
+            // a sample at every grid point n with n mod ratio = 0 (the division only once the
+            // next multiple after the last sample is reached)
+            let due = match self.last_sample {
+                Some(last) => s.start_n >= last + self.ratio && s.start_n % self.ratio == 0,
+                None => s.start_n % self.ratio == 0,
+            };
+            if self.params.mode == Mode::Active && s.at_grid && due {
                 pid_sample(&self.pid, &mut self.pid_state, x_ref, self.state.x_m);
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;
             }
-            self.state = physics::rk4_step(
+            self.state = physics::rk4_step_gas(
                 &self.params,
                 &self.state,
                 tension_n,
                 self.pid_state.x_v_m,
                 s.h_s,
+                &gas,
             );
             stroke |= self.state.x_m.abs() > self.params.stroke_m;
         }
@@ -207,21 +229,28 @@ impl SahcCylinder {
     }
 
     fn write_outputs(&self, values: &mut Values) {
+        let x_ref = physics::compensation_reference(
+            values.real(vr::HEAVE_REF),
+            values.real(vr::PITCH_REF),
+            self.x_position_m,
+        );
+        self.write_outputs_with(values, x_ref);
+    }
+
+    /// [`Self::write_outputs`] with x_ref already computed from the current inputs.
+    fn write_outputs_with(&self, values: &mut Values, x_ref_m: f64) {
         let p = &self.params;
         let s = &self.state;
         values.set_real(vr::X_C, s.x_m);
         values.set_real(vr::V_C, s.v_m_s);
-        values.set_real(
-            vr::X_REF,
-            physics::compensation_reference(
-                values.real(vr::HEAVE_REF),
-                values.real(vr::PITCH_REF),
-                self.x_position_m,
-            ),
-        );
+        values.set_real(vr::X_REF, x_ref_m);
         values.set_real(vr::P1, s.p1_pa);
         values.set_real(vr::P2, s.p2_pa);
-        values.set_real(vr::P_ACC, physics::gas_pressure(p, s.x_m));
+        let p_acc = match &self.gas {
+            Some(g) => g.pressure(p, s.x_m),
+            None => physics::gas_pressure(p, s.x_m),
+        };
+        values.set_real(vr::P_ACC, p_acc);
         values.set_real(vr::X_V, self.pid_state.x_v_m);
         values.set_real(vr::POWER, physics::supply_power(p, s, self.pid_state.x_v_m));
         values.set_real(vr::FORCE_ACTIVE, physics::active_force(p, s));
@@ -412,7 +441,7 @@ impl Model for SahcCylinder {
                 vr::INTERNAL_STEP,
                 "internal_step",
                 Some("s"),
-                1e-3,
+                2e-3,
                 "Fixed RK4 sub-step on the grid t0 + n*dt (<= 2 ms)",
             ),
             (
@@ -589,7 +618,8 @@ impl Model for SahcCylinder {
             }
         }
         let (was_stroke, was_valve) = (self.stroke_flag, self.valve_flag);
-        let (stroke, valve) = self.advance(t + h, heave, pitch, tension);
+        let x_ref = physics::compensation_reference(heave, pitch, self.x_position_m);
+        let (stroke, valve) = self.advance_to_reference(t + h, x_ref, tension);
         let s = self.state;
         if !(s.x_m.is_finite() && s.v_m_s.is_finite() && s.p1_pa.is_finite() && s.p2_pa.is_finite())
         {
@@ -605,24 +635,18 @@ impl Model for SahcCylinder {
         self.stroke_flag = stroke;
         self.valve_flag = valve;
         if stroke && !was_stroke {
-            log.log(
-                LogLevel::Warning,
-                "logPhysics",
-                &format!("stroke end reached at t = {}: x_c = {} m", t + h, s.x_m),
-            );
+            let x = s.x_m;
+            log.log_with(LogLevel::Warning, "logPhysics", &|| {
+                format!("stroke end reached at t = {}: x_c = {} m", t + h, x)
+            });
         }
         if valve && !was_valve {
-            log.log(
-                LogLevel::Warning,
-                "logPhysics",
-                &format!(
-                    "valve saturated at t = {}: x_v = {} m",
-                    t + h,
-                    self.pid_state.x_v_m
-                ),
-            );
+            let xv = self.pid_state.x_v_m;
+            log.log_with(LogLevel::Warning, "logPhysics", &|| {
+                format!("valve saturated at t = {}: x_v = {} m", t + h, xv)
+            });
         }
-        self.write_outputs(values);
+        self.write_outputs_with(values, x_ref);
         Ok(())
     }
 
@@ -726,10 +750,11 @@ mod tests {
             let b = run(0.01, mode);
             assert_eq!(a, b, "deterministic");
         }
-        // Constant inputs: 1 ms, 4 ms, 10 ms and 25 ms give bit-identical states.
+        // Constant inputs: 2 ms, 4 ms, 10 ms and 50 ms (multiples of the 2 ms internal step)
+        // give bit-identical states.
         for mode in [1, 2] {
             let mut res = vec![];
-            for h in [0.001f64, 0.004, 0.01, 0.025] {
+            for h in [0.002f64, 0.004, 0.01, 0.05] {
                 let (mut m, mut v) = make(mode, &[(vr::X_POSITION, 30.0)]);
                 v.set_real(vr::HEAVE_REF, 0.5);
                 v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
@@ -747,8 +772,8 @@ mod tests {
 
     #[test]
     fn non_multiple_steps_stay_on_the_grid() {
-        // 2.5 ms steps end half-way between grid points; the result must match the 1 ms run
-        // to integration accuracy and the grid must advance by whole internal steps.
+        // 5 ms steps end half-way between the 2 ms grid points; the result must match the 2 ms
+        // run to integration accuracy and the grid must advance by whole internal steps.
         let go = |h: f64| {
             let (mut m, mut v) = make(2, &[]);
             v.set_real(vr::HEAVE_REF, 0.5);
@@ -759,9 +784,9 @@ mod tests {
             }
             m
         };
-        let a = go(0.001);
-        let b = go(0.0025);
-        assert_eq!(b.grid.n, 2000);
+        let a = go(0.002);
+        let b = go(0.005);
+        assert_eq!(b.grid.n, 1000);
         assert!(
             (a.state.x_m - b.state.x_m).abs() < 1e-6,
             "{} vs {}",

@@ -239,6 +239,7 @@ impl State {
             p2_pa: p12,
         }
     }
+    #[inline(always)]
     fn axpy(&self, a: f64, d: &State) -> State {
         State {
             x_m: self.x_m + a * d.x_m,
@@ -256,6 +257,74 @@ pub fn gas_pressure(p: &Params, x_m: f64) -> f64 {
     // keeps x_c near it.
     let v = v.max(1e-3 * p.gas_volume_m3);
     p.p0() * (p.gas_volume_m3 / v).powf(p.gas_exponent)
+}
+
+/// Eq. 15 expanded about a displacement `x0`: with δ = 2A_p·(x − x0)/V(x0),
+/// `P_p(x) = P_p(x0)·(1 + δ)^−n`, and `(1 + δ)^−n` is evaluated by its Taylor series to δ⁵
+/// (Horner). One `powf` at `x0` then serves every evaluation near it: the RK4 stages of a
+/// communication step move the piston by millimetres (|δ| ~ 1e-3), where the remainder
+/// |c₆|·δ⁶ ≈ 2.4·δ⁶ is below 1e-17 relative. Beyond |δ| > [`GasExpansion::MAX_DELTA`] (a
+/// remainder of 2.4e-12 relative) and when `x0` is in the guarded region of
+/// [`gas_pressure`], [`GasExpansion::pressure`] evaluates Eq. 15 directly.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GasExpansion {
+    x0_m: f64,
+    /// P_p(x0) [Pa].
+    p_at_x0_pa: f64,
+    /// 2A_p / V(x0) [1/m].
+    k_per_m: f64,
+    /// Taylor coefficients c1..c5 of (1 + δ)^−n.
+    c: [f64; 5],
+    /// Evaluate Eq. 15 directly (x0 outside the region where the series is used).
+    direct: bool,
+}
+
+impl GasExpansion {
+    /// Largest |δ| for which the series is used.
+    pub const MAX_DELTA: f64 = 0.01;
+
+    /// The expansion about `x0_m`.
+    pub fn at(p: &Params, x0_m: f64) -> GasExpansion {
+        let v = p.gas_volume_m3 + 2.0 * p.area_passive_m2 * x0_m;
+        let direct = !(v > 1e-3 * p.gas_volume_m3) || !x0_m.is_finite();
+        let n = p.gas_exponent;
+        let mut c = [0.0; 5];
+        let mut ck = 1.0;
+        for (k, ci) in c.iter_mut().enumerate() {
+            // c_k = c_{k-1}·(−(n + k − 1)/k)
+            ck *= -(n + k as f64) / (k as f64 + 1.0);
+            *ci = ck;
+        }
+        GasExpansion {
+            x0_m,
+            p_at_x0_pa: gas_pressure(p, x0_m),
+            k_per_m: if direct {
+                0.0
+            } else {
+                2.0 * p.area_passive_m2 / v
+            },
+            c,
+            direct,
+        }
+    }
+
+    /// True when `x_m` is within a fifth of the series' range of x0: an integrator re-anchors
+    /// the expansion when this becomes false, so that its stages stay on the series.
+    #[inline]
+    pub fn covers(&self, x_m: f64) -> bool {
+        !self.direct && ((x_m - self.x0_m) * self.k_per_m).abs() <= 0.2 * Self::MAX_DELTA
+    }
+
+    /// P_p at `x_m` [Pa], Eq. 15 (series about x0, or direct, see the type).
+    #[inline]
+    pub fn pressure(&self, p: &Params, x_m: f64) -> f64 {
+        let d = (x_m - self.x0_m) * self.k_per_m;
+        if self.direct || !(d.abs() <= Self::MAX_DELTA) {
+            return gas_pressure(p, x_m);
+        }
+        let c = &self.c;
+        self.p_at_x0_pa * (1.0 + d * (c[0] + d * (c[1] + d * (c[2] + d * (c[3] + d * c[4])))))
+    }
 }
 
 /// Regularised `sgn(Δp)·√(2|Δp|/ρ)` [m/s]: exact for |Δp| ≥ Δp_lam, a C¹ odd cubic
@@ -335,10 +404,17 @@ pub fn active_force(p: &Params, s: &State) -> f64 {
 /// * `Passive`: piston on gas spring + b_c (+ end stop), pressures constant (bypassed).
 /// * `Active`: full 4-state system; `x_v_m` is clamped to ±valve_limit here as well.
 pub fn derivatives(p: &Params, s: &State, tension_n: f64, x_v_m: f64) -> State {
+    derivatives_gas(p, s, tension_n, x_v_m, gas_pressure(p, s.x_m))
+}
+
+/// [`derivatives`] with the passive pressure P_p(x_c) given (Eq. 15 evaluated by the caller,
+/// e.g. through a [`GasExpansion`]).
+#[inline]
+pub fn derivatives_gas(p: &Params, s: &State, tension_n: f64, x_v_m: f64, p_gas_pa: f64) -> State {
     match p.mode {
         Mode::Locked => State::default(),
         Mode::Passive => {
-            let f = 2.0 * p.area_passive_m2 * gas_pressure(p, s.x_m)
+            let f = 2.0 * p.area_passive_m2 * p_gas_pa
                 - tension_n
                 - p.damping_n_s_m * s.v_m_s
                 + end_stop_force(p, s.x_m, s.v_m_s);
@@ -363,7 +439,7 @@ pub fn derivatives(p: &Params, s: &State, tension_n: f64, x_v_m: f64) -> State {
             // Eq. 17 solved for the pressure rates.
             let dp1 = p.bulk_modulus_pa / v1 * (0.5 * q.q1_m3_s - aa * s.v_m_s);
             let dp2 = p.bulk_modulus_pa / v2 * (aa * s.v_m_s - 0.5 * q.q2_m3_s);
-            let f = 2.0 * aa * (p1 - p2) + 2.0 * p.area_passive_m2 * gas_pressure(p, s.x_m)
+            let f = 2.0 * aa * (p1 - p2) + 2.0 * p.area_passive_m2 * p_gas_pa
                 - tension_n
                 - p.damping_n_s_m * s.v_m_s
                 + end_stop_force(p, s.x_m, s.v_m_s);
@@ -380,18 +456,128 @@ pub fn derivatives(p: &Params, s: &State, tension_n: f64, x_v_m: f64) -> State {
 /// One classical RK4 step of length `h_s` with tension and valve opening held (ZOH), followed
 /// by the cavitation clamp P ≥ p_min. In `Locked` mode the state is returned unchanged.
 pub fn rk4_step(p: &Params, s: &State, tension_n: f64, x_v_m: f64, h_s: f64) -> State {
+    rk4_step_gas(p, s, tension_n, x_v_m, h_s, &GasExpansion::at(p, s.x_m))
+}
+
+/// Eqs. 15–19 for one sub-step with its held inputs (top tension, valve opening) and every
+/// constant of the right-hand side computed once: the valve gain C_d·ω·x_v and its port
+/// branch, 2/ρ, 1/m_c, the laminar-zone scale, and Eq. 15 through a [`GasExpansion`]. Same
+/// equations as [`derivatives`] (which stays the literal reference; test
+/// `held_rhs_agrees_with_derivatives`), one division per evaluation instead of five and one
+/// `powf` per anchor instead of one per evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct HeldRhs<'a> {
+    p: &'a Params,
+    gas: &'a GasExpansion,
+    active: bool,
+    /// C_d·ω·x_v (x_v clamped to ±valve_limit) [m²].
+    kq: f64,
+    forward: bool,
+    two_over_rho: f64,
+    inv_lam: f64,
+    /// √(2Δp_lam/ρ) [m/s].
+    lam_scale: f64,
+    inv_mass: f64,
+    tension_n: f64,
+}
+
+impl<'a> HeldRhs<'a> {
+    /// The right-hand side for `tension_n` and `x_v_m` held, Eq. 15 through `gas`.
+    pub fn new(p: &'a Params, gas: &'a GasExpansion, tension_n: f64, x_v_m: f64) -> HeldRhs<'a> {
+        let xv = x_v_m.clamp(-p.valve_limit_m, p.valve_limit_m);
+        HeldRhs {
+            p,
+            gas,
+            active: p.mode == Mode::Active,
+            kq: p.cd * p.throttle_gradient_m * xv,
+            forward: xv >= 0.0,
+            two_over_rho: 2.0 / p.oil_density_kg_m3,
+            inv_lam: 1.0 / p.dp_laminar_pa,
+            lam_scale: (2.0 * p.dp_laminar_pa / p.oil_density_kg_m3).sqrt(),
+            inv_mass: 1.0 / p.piston_mass_kg,
+            tension_n,
+        }
+    }
+
+    /// [`orifice`] with the constants above.
+    #[inline(always)]
+    fn orifice(&self, dp_pa: f64) -> f64 {
+        let a = dp_pa.abs();
+        if a >= self.p.dp_laminar_pa {
+            (a * self.two_over_rho).sqrt().copysign(dp_pa)
+        } else {
+            let u = dp_pa * self.inv_lam;
+            self.lam_scale * (u * (1.25 - 0.25 * u * u))
+        }
+    }
+
+    /// Time derivatives at `s` (the `Passive` or `Active` branch of [`derivatives`]; `Locked`
+    /// is handled by the integrator).
+    #[inline(always)]
+    pub fn eval(&self, s: &State) -> State {
+        let p = self.p;
+        let mut f = 2.0 * p.area_passive_m2 * self.gas.pressure(p, s.x_m)
+            - self.tension_n
+            - p.damping_n_s_m * s.v_m_s;
+        if s.x_m.abs() > p.stroke_m {
+            f += end_stop_force(p, s.x_m, s.v_m_s);
+        }
+        if !self.active {
+            return State {
+                x_m: s.v_m_s,
+                v_m_s: f * self.inv_mass,
+                p1_pa: 0.0,
+                p2_pa: 0.0,
+            };
+        }
+        let p1 = s.p1_pa.max(p.p_min_pa);
+        let p2 = s.p2_pa.max(p.p_min_pa);
+        let ps = p.supply_pressure_pa;
+        let (q1, q2) = if self.forward {
+            (self.kq * self.orifice(ps - p1), self.kq * self.orifice(p2))
+        } else {
+            (self.kq * self.orifice(p1), self.kq * self.orifice(ps - p2))
+        };
+        let aa = p.area_active_m2;
+        let vmin = 1e-3 * p.chamber_volume_m3;
+        let v1 = (p.chamber_volume_m3 + aa * s.x_m).max(vmin);
+        let v2 = (p.chamber_volume_m3 - aa * s.x_m).max(vmin);
+        // β/V1 and β/V2 from one division
+        let b = p.bulk_modulus_pa / (v1 * v2);
+        f += 2.0 * aa * (p1 - p2);
+        State {
+            x_m: s.v_m_s,
+            v_m_s: f * self.inv_mass,
+            p1_pa: b * v2 * (0.5 * q1 - aa * s.v_m_s),
+            p2_pa: b * v1 * (aa * s.v_m_s - 0.5 * q2),
+        }
+    }
+}
+
+/// [`rk4_step`] with Eq. 15 evaluated through `gas` (an expansion about a nearby displacement,
+/// kept by the FMU across sub-steps) and the right-hand side of [`HeldRhs`].
+pub fn rk4_step_gas(
+    p: &Params,
+    s: &State,
+    tension_n: f64,
+    x_v_m: f64,
+    h_s: f64,
+    gas: &GasExpansion,
+) -> State {
     if p.mode == Mode::Locked {
         return *s;
     }
-    let k1 = derivatives(p, s, tension_n, x_v_m);
-    let k2 = derivatives(p, &s.axpy(0.5 * h_s, &k1), tension_n, x_v_m);
-    let k3 = derivatives(p, &s.axpy(0.5 * h_s, &k2), tension_n, x_v_m);
-    let k4 = derivatives(p, &s.axpy(h_s, &k3), tension_n, x_v_m);
+    let rhs = HeldRhs::new(p, gas, tension_n, x_v_m);
+    let k1 = rhs.eval(s);
+    let k2 = rhs.eval(&s.axpy(0.5 * h_s, &k1));
+    let k3 = rhs.eval(&s.axpy(0.5 * h_s, &k2));
+    let k4 = rhs.eval(&s.axpy(h_s, &k3));
+    let h6 = h_s / 6.0;
     let mut n = State {
-        x_m: s.x_m + h_s / 6.0 * (k1.x_m + 2.0 * k2.x_m + 2.0 * k3.x_m + k4.x_m),
-        v_m_s: s.v_m_s + h_s / 6.0 * (k1.v_m_s + 2.0 * k2.v_m_s + 2.0 * k3.v_m_s + k4.v_m_s),
-        p1_pa: s.p1_pa + h_s / 6.0 * (k1.p1_pa + 2.0 * k2.p1_pa + 2.0 * k3.p1_pa + k4.p1_pa),
-        p2_pa: s.p2_pa + h_s / 6.0 * (k1.p2_pa + 2.0 * k2.p2_pa + 2.0 * k3.p2_pa + k4.p2_pa),
+        x_m: s.x_m + h6 * (k1.x_m + 2.0 * (k2.x_m + k3.x_m) + k4.x_m),
+        v_m_s: s.v_m_s + h6 * (k1.v_m_s + 2.0 * (k2.v_m_s + k3.v_m_s) + k4.v_m_s),
+        p1_pa: s.p1_pa + h6 * (k1.p1_pa + 2.0 * (k2.p1_pa + k3.p1_pa) + k4.p1_pa),
+        p2_pa: s.p2_pa + h6 * (k1.p2_pa + 2.0 * (k2.p2_pa + k3.p2_pa) + k4.p2_pa),
     };
     if p.mode == Mode::Active {
         n.p1_pa = n.p1_pa.max(p.p_min_pa);
@@ -440,6 +626,58 @@ mod tests {
                 d.v_m_s.abs() < 1e-9 && d.p1_pa.abs() < 1e-9 && d.p2_pa.abs() < 1e-9,
                 "{mode:?} {d:?}"
             );
+        }
+    }
+
+    #[test]
+    fn gas_expansion_agrees_with_eq15_near_and_far_from_its_point() {
+        let p = Params::table3();
+        for &x0 in &[-2.6, -1.0, 0.0, 0.7, 2.5] {
+            let g = GasExpansion::at(&p, x0);
+            // near: the series; far: the direct law
+            for &dx in &[0.0, 1e-4, -1e-3, 5e-3, -0.02, 0.029, 0.2, -0.5] {
+                let x: f64 = x0 + dx;
+                let v = p.gas_volume_m3 + 2.0 * p.area_passive_m2 * x;
+                if v < 0.05 {
+                    continue; // the guarded region of gas_pressure
+                }
+                let exact = p.p0() * (p.gas_volume_m3 / v).powf(p.gas_exponent);
+                let rel = (g.pressure(&p, x) - exact).abs() / exact;
+                assert!(rel < 1e-11, "x0 {x0} dx {dx}: rel {rel}");
+            }
+        }
+    }
+
+    #[test]
+    fn held_rhs_agrees_with_derivatives() {
+        // states across the stroke (end stops included), laminar and turbulent orifice, both
+        // valve directions, the pressure clamp, passive and active mode
+        for mode in [Mode::Passive, Mode::Active] {
+            let p = Params { mode, ..Params::table3() };
+            for &x in &[-2.7, -1.2, 0.0, 0.004, 1.9, 2.6] {
+                let gas = GasExpansion::at(&p, x + 1e-3);
+                for &(v, p1, p2) in &[
+                    (0.0, 10e6, 10e6),
+                    (0.8, 19.8e6, 0.3e6),
+                    (-1.1, 0.05e6, 19.9e6),
+                    (0.2, 12e6, 7e6),
+                ] {
+                    for &xv in &[0.0, 0.03, -0.07, 0.2] {
+                        let s = State { x_m: x, v_m_s: v, p1_pa: p1, p2_pa: p2 };
+                        let t = 5.2e6;
+                        let a = derivatives(&p, &s, t, xv);
+                        let b = HeldRhs::new(&p, &gas, t, xv).eval(&s);
+                        let close = |u: f64, w: f64, scale: f64| (u - w).abs() <= 1e-11 * scale;
+                        assert!(
+                            close(a.x_m, b.x_m, 1.0)
+                                && close(a.v_m_s, b.v_m_s, 1e3)
+                                && close(a.p1_pa, b.p1_pa, 1e9)
+                                && close(a.p2_pa, b.p2_pa, 1e9),
+                            "{mode:?} x {x} v {v} p1 {p1} p2 {p2} xv {xv}: {a:?} vs {b:?}"
+                        );
+                    }
+                }
+            }
         }
     }
 
