@@ -23,6 +23,7 @@ use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::path::Path;
+use wide::f32x4;
 
 pub use predictor_common::weights::{WeightsError, MAX_SIZE};
 
@@ -178,7 +179,22 @@ impl LstmNet {
     }
 
     /// Forward pass on a normalised window (oldest first, any length): 2m normalised outputs.
+    ///
+    /// The fast path, in f32 as PyTorch and candle compute it: [`Packed`] lays the recurrent
+    /// weights out in blocks of 32 gate rows so that each block's 32 accumulators stay in
+    /// SIMD registers across the 64 products of a step, and the gate nonlinearities run four
+    /// lanes at a time ([`wide::f32x4`], whose `exp` is a branch-free polynomial). The f64
+    /// [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
+    /// `fast_forward_agrees_with_the_f64_reference`).
     pub fn forward_normalised(&self, x: &[[f64; 2]]) -> Vec<f64> {
+        match Packed::new(self) {
+            Some(p) => p.forward(self, x),
+            None => self.forward_reference(x),
+        }
+    }
+
+    /// The f64 reference forward pass ([`LstmNet::step`] then [`LstmNet::head`]).
+    pub fn forward_reference(&self, x: &[[f64; 2]]) -> Vec<f64> {
         let mut h = vec![0.0; self.hidden];
         let mut c = vec![0.0; self.hidden];
         let mut gates = vec![0.0; 4 * self.hidden];
@@ -203,6 +219,148 @@ impl LstmNet {
         }
         y
     }
+}
+
+/// Gate rows per register block of the recurrent product (8 × f32x4).
+const BLOCK: usize = 32;
+
+/// The weights of [`LstmNet`] in the layout of the fast forward pass: `w_hh` as
+/// `[4H / 32][H][32]` (block-major, then the hidden unit, then 32 gate rows), the input weights
+/// split by input, the two LSTM biases summed. Built per forward call (64 K values for H = 64,
+/// a few µs against the pass's 250 recurrent steps).
+struct Packed {
+    n: usize,
+    whh: Vec<f32>,
+    wi0: Vec<f32>,
+    wi1: Vec<f32>,
+    bias: Vec<f32>,
+}
+
+impl Packed {
+    /// `None` when 4H is not a multiple of the block (then the reference path runs).
+    fn new(net: &LstmNet) -> Option<Packed> {
+        let n = net.hidden;
+        let g4 = 4 * n;
+        if n == 0 || g4 % BLOCK != 0 || n % 4 != 0 {
+            return None;
+        }
+        if net.w_hh.len() != g4 * n || net.w_ih.len() != 2 * g4 {
+            return None;
+        }
+        let mut whh = vec![0.0f32; g4 * n];
+        for b in 0..g4 / BLOCK {
+            for j in 0..n {
+                for k in 0..BLOCK {
+                    whh[(b * n + j) * BLOCK + k] = net.w_hh[(b * BLOCK + k) * n + j];
+                }
+            }
+        }
+        Some(Packed {
+            n,
+            whh,
+            wi0: (0..g4).map(|r| net.w_ih[2 * r]).collect(),
+            wi1: (0..g4).map(|r| net.w_ih[2 * r + 1]).collect(),
+            bias: net.b_ih.iter().zip(&net.b_hh).map(|(a, b)| a + b).collect(),
+        })
+    }
+
+    fn forward(&self, net: &LstmNet, x: &[[f64; 2]]) -> Vec<f64> {
+        let n = self.n;
+        let g4 = 4 * n;
+        let mut h = vec![0.0f32; n];
+        let mut c = vec![0.0f32; n];
+        let mut gates = vec![0.0f32; g4];
+        for s in x {
+            let (x0, x1) = (s[0] as f32, s[1] as f32);
+            for (b, out) in gates.chunks_exact_mut(BLOCK).enumerate() {
+                let r0 = b * BLOCK;
+                let mut acc = [f32x4::ZERO; BLOCK / 4];
+                for (k, a) in acc.iter_mut().enumerate() {
+                    let r = r0 + 4 * k;
+                    *a = lanes(&self.bias[r..r + 4])
+                        + lanes(&self.wi0[r..r + 4]) * f32x4::splat(x0)
+                        + lanes(&self.wi1[r..r + 4]) * f32x4::splat(x1);
+                }
+                let w = &self.whh[b * n * BLOCK..(b + 1) * n * BLOCK];
+                for (col, &hj) in w.chunks_exact(BLOCK).zip(&h) {
+                    let hv = f32x4::splat(hj);
+                    for (k, a) in acc.iter_mut().enumerate() {
+                        *a += lanes(&col[4 * k..4 * k + 4]) * hv;
+                    }
+                }
+                for (k, a) in acc.iter().enumerate() {
+                    out[4 * k..4 * k + 4].copy_from_slice(&a.to_array());
+                }
+            }
+            for j in (0..n).step_by(4) {
+                let i = sigmoid(lanes(&gates[j..j + 4]));
+                let f = sigmoid(lanes(&gates[n + j..n + j + 4]));
+                let g = tanh(lanes(&gates[2 * n + j..2 * n + j + 4]));
+                let o = sigmoid(lanes(&gates[3 * n + j..3 * n + j + 4]));
+                let cn = f * lanes(&c[j..j + 4]) + i * g;
+                c[j..j + 4].copy_from_slice(&cn.to_array());
+                h[j..j + 4].copy_from_slice(&(o * tanh(cn)).to_array());
+            }
+        }
+        let a1 = dense32(&net.fc1_w, &net.fc1_b, &h, true);
+        let a2 = dense32(&net.fc2_w, &net.fc2_b, &a1, true);
+        dense32(&net.fc3_w, &net.fc3_b, &a2, false)
+            .into_iter()
+            .map(f64::from)
+            .collect()
+    }
+}
+
+/// Four consecutive values as one vector (`v.len() == 4`).
+#[inline(always)]
+fn lanes(v: &[f32]) -> f32x4 {
+    let mut a = [0.0f32; 4];
+    a.copy_from_slice(v);
+    f32x4::from(a)
+}
+
+/// Logistic function; the argument is clamped to ±40 (beyond, the f32 result is 0 or 1
+/// already), inside the range of `f32x4::exp`.
+#[inline(always)]
+fn sigmoid(v: f32x4) -> f32x4 {
+    let v = v.max(f32x4::splat(-40.0)).min(f32x4::splat(40.0));
+    f32x4::ONE / (f32x4::ONE + (-v).exp())
+}
+
+/// tanh(v) = 2·σ(2v) − 1 (absolute error a few f32 ulps of 1).
+#[inline(always)]
+fn tanh(v: f32x4) -> f32x4 {
+    let two = f32x4::splat(2.0);
+    two * sigmoid(two * v) - f32x4::ONE
+}
+
+/// Dense layer in f32, eight accumulators per row (vectorised by the compiler):
+/// `y = W·x + b`, optionally ReLU.
+fn dense32(w: &[f32], b: &[f32], x: &[f32], relu: bool) -> Vec<f32> {
+    b.iter()
+        .zip(w.chunks_exact(x.len().max(1)))
+        .map(|(bv, row)| {
+            let mut lanes = [0.0f32; 8];
+            let (wc, xc) = (row.chunks_exact(8), x.chunks_exact(8));
+            let (wr, xr) = (wc.remainder(), xc.remainder());
+            for (w8, x8) in wc.zip(xc) {
+                for k in 0..8 {
+                    lanes[k] += w8[k] * x8[k];
+                }
+            }
+            let mut acc = *bv
+                + (((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
+                    + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7])));
+            for (a, v) in wr.iter().zip(xr) {
+                acc += a * v;
+            }
+            if relu {
+                acc.max(0.0)
+            } else {
+                acc
+            }
+        })
+        .collect()
 }
 
 /// Dot product of f32 weights and f64 activations, accumulated in f64 in 8 independent lanes
@@ -314,6 +472,67 @@ mod tests {
             .unwrap_err()
             .0;
         assert!(e.contains("missing"), "{e}");
+    }
+
+    /// A network with deterministic pseudo-random weights of roughly trained magnitude.
+    fn random_net(hidden: usize, fc: usize, m: usize) -> LstmNet {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut r = |scale: f32, k: usize| -> Vec<f32> {
+            (0..k)
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    ((state >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 2.0 * scale
+                })
+                .collect()
+        };
+        let h4 = 4 * hidden;
+        let sh = 1.0 / (hidden as f32).sqrt();
+        let sf = 1.0 / (fc as f32).sqrt();
+        LstmNet {
+            hidden,
+            fc,
+            window: 250,
+            horizon_steps: m,
+            dt_s: 0.1,
+            scale: [1.0, 0.05],
+            trained_by: String::new(),
+            training: String::new(),
+            w_ih: r(1.0, h4 * 2),
+            w_hh: r(sh, h4 * hidden),
+            b_ih: r(0.5, h4),
+            b_hh: r(0.5, h4),
+            fc1_w: r(sh, fc * hidden),
+            fc1_b: r(0.1, fc),
+            fc2_w: r(sf, fc * fc),
+            fc2_b: r(0.1, fc),
+            fc3_w: r(sf, 2 * m * fc),
+            fc3_b: r(0.1, 2 * m),
+        }
+    }
+
+    #[test]
+    fn fast_forward_agrees_with_the_f64_reference() {
+        for (hidden, fc) in [(64, 512), (8, 16), (3, 4)] {
+            let net = random_net(hidden, fc, 50);
+            let x: Vec<[f64; 2]> = (0..250)
+                .map(|k| {
+                    let t = k as f64 * 0.1;
+                    [1.5 * (0.52 * t).sin(), 0.8 * (0.31 * t + 1.0).cos()]
+                })
+                .collect();
+            let fast = net.forward_normalised(&x);
+            let reference = net.forward_reference(&x);
+            let big = reference.iter().fold(0f64, |a, v| a.max(v.abs()));
+            assert!(big > 1e-3, "degenerate test network");
+            for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-5 * big,
+                    "H {hidden}: output {k}: fast {a} vs reference {b} (max {big})"
+                );
+            }
+        }
     }
 
     #[test]
