@@ -726,9 +726,16 @@ impl FixedStepAlgorithm {
         let sc = &self.config.strong_coupling;
         let ex = &self.exchange;
         let p = &mut self.ports[i];
-        for k in 0..p.real_in.vrs.len() {
-            let v = Self::input_value(p, ex, k, group, repeat, sc);
-            p.real_in.buf[k] = v;
+        if group {
+            for k in 0..p.real_in.vrs.len() {
+                let v = Self::input_value(p, ex, k, group, repeat, sc);
+                p.real_in.buf[k] = v;
+            }
+        } else {
+            // the plain exchange: factor·y + offset from the precomputed source index
+            for ((b, &src), &(f, o)) in p.real_in.buf.iter_mut().zip(&p.real_in.src).zip(&p.real_fo) {
+                *b = ex.reals.get(src).copied().unwrap_or(f64::NAN) * f + o;
+            }
         }
         for k in 0..p.int_in.vrs.len() {
             p.int_in.buf[k] = ex.integers[p.int_in.src[k]];

@@ -543,7 +543,18 @@ impl FmuSlave {
             .unwrap_or_default()
     }
 
+    /// Map a returned status to a result (the OK path inline, the rest out of line).
+    #[inline]
     fn check(&mut self, call: &'static str, s: fmi2Status) -> Result<(), SlaveError> {
+        if s == FMI2_OK {
+            return Ok(());
+        }
+        self.check_status(call, s)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn check_status(&mut self, call: &'static str, s: fmi2Status) -> Result<(), SlaveError> {
         match s {
             FMI2_OK => Ok(()),
             FMI2_WARNING => {
@@ -564,16 +575,23 @@ impl FmuSlave {
         }
     }
 
+    #[inline]
     fn guard(&self, call: &'static str) -> Result<(), SlaveError> {
         if self.poisoned {
-            Err(SlaveError::Failed {
-                instance: self.name.clone(),
-                call,
-                status: "instance is poisoned by an earlier fmi2Fatal".into(),
-                messages: Vec::new(),
-            })
+            Err(Self::poisoned_error(&self.name, call))
         } else {
             Ok(())
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn poisoned_error(name: &str, call: &'static str) -> SlaveError {
+        SlaveError::Failed {
+            instance: name.to_string(),
+            call,
+            status: "instance is poisoned by an earlier fmi2Fatal".into(),
+            messages: Vec::new(),
         }
     }
 

@@ -166,6 +166,7 @@ pub trait Slave: Send {
 }
 
 /// Check that a value-reference slice and a value slice have the same length.
+#[inline]
 pub(crate) fn check_len(
     instance: &str,
     call: &'static str,
@@ -175,11 +176,17 @@ pub(crate) fn check_len(
     if nvr == nv {
         Ok(())
     } else {
-        Err(SlaveError::Failed {
-            instance: instance.to_string(),
-            call,
-            status: format!("{nvr} value references but {nv} values"),
-            messages: Vec::new(),
-        })
+        Err(len_error(instance, call, nvr, nv))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn len_error(instance: &str, call: &'static str, nvr: usize, nv: usize) -> SlaveError {
+    SlaveError::Failed {
+        instance: instance.to_string(),
+        call,
+        status: format!("{nvr} value references but {nv} values"),
+        messages: Vec::new(),
     }
 }
