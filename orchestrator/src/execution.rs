@@ -362,6 +362,11 @@ impl Execution {
     pub fn base_step(&self) -> f64 {
         self.h
     }
+    /// Which `do_step` calls are timed for the statistics (default: one in 16).
+    pub fn set_step_timing(&mut self, timing: crate::algorithm::StepTiming) {
+        self.algorithm.set_step_timing(timing);
+    }
+
     /// The algorithm (order, statistics, exchange buffers).
     pub fn algorithm(&self) -> &FixedStepAlgorithm {
         &self.algorithm
@@ -686,7 +691,7 @@ impl Execution {
         steps: u64,
         error: Option<String>,
     ) -> RunStats {
-        let mut s = RunStats::new(
+        let mut st = RunStats::new(
             &self.names,
             self.algorithm.stats(),
             simulated_s,
@@ -696,8 +701,10 @@ impl Execution {
             self.algorithm_name.clone(),
             error,
         );
-        s.terminated_by_model = self.algorithm.terminated().cloned();
-        s
+        st.terminated_by_model = self.algorithm.terminated().cloned();
+        let counts: Vec<_> = self.slaves.iter().map(|s| s.log_counts()).collect();
+        st.set_log_counts(&counts);
+        st
     }
 
     /// Run to `n_end` writing into `recorder` and the stats file; on a mid-run failure, the

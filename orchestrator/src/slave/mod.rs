@@ -38,6 +38,22 @@ pub struct LogMessage {
     pub message: String,
 }
 
+/// Numbers of log messages an instance sent, by status, and of calls that returned
+/// `fmi2Warning`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct LogCounts {
+    /// Messages with status fmi2OK (or fmi2Pending).
+    pub info: u64,
+    /// Messages with status fmi2Warning.
+    pub warnings: u64,
+    /// Messages with status fmi2Discard.
+    pub discards: u64,
+    /// Messages with status fmi2Error or fmi2Fatal.
+    pub errors: u64,
+    /// Calls that returned fmi2Warning.
+    pub warning_returns: u64,
+}
+
 /// Error from one slave call. Every variant names the instance and the call.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SlaveError {
@@ -154,9 +170,15 @@ pub trait Slave: Send {
     fn take_log(&mut self) -> Vec<LogMessage> {
         Vec::new()
     }
+
+    /// Log messages by status and warning returns so far (for the run statistics).
+    fn log_counts(&self) -> LogCounts {
+        LogCounts::default()
+    }
 }
 
 /// Check that a value-reference slice and a value slice have the same length.
+#[inline]
 pub(crate) fn check_len(
     instance: &str,
     call: &'static str,
@@ -166,11 +188,17 @@ pub(crate) fn check_len(
     if nvr == nv {
         Ok(())
     } else {
-        Err(SlaveError::Failed {
-            instance: instance.to_string(),
-            call,
-            status: format!("{nvr} value references but {nv} values"),
-            messages: Vec::new(),
-        })
+        Err(len_error(instance, call, nvr, nv))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn len_error(instance: &str, call: &'static str, nvr: usize, nv: usize) -> SlaveError {
+    SlaveError::Failed {
+        instance: instance.to_string(),
+        call,
+        status: format!("{nvr} value references but {nv} values"),
+        messages: Vec::new(),
     }
 }
