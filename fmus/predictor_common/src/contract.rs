@@ -135,6 +135,37 @@ pub struct ParamSpec {
     pub description: &'static str,
 }
 
+/// The assumed JONSWAP sea of the predictors that model the motion spectrum (`hs`, `tp`,
+/// `gamma`; used when their `spectrum` parameter is 0), in this order.
+pub fn assumed_sea_parameters() -> [ParamSpec; 3] {
+    [
+        ParamSpec {
+            name: "hs",
+            unit: "m",
+            start: 3.0,
+            min: 0.01,
+            max: 20.0,
+            description: "Significant wave height of the assumed JONSWAP sea (spectrum = 0)",
+        },
+        ParamSpec {
+            name: "tp",
+            unit: "s",
+            start: 12.0,
+            min: 3.0,
+            max: 30.0,
+            description: "Peak period of the assumed JONSWAP sea (spectrum = 0)",
+        },
+        ParamSpec {
+            name: "gamma",
+            unit: "",
+            start: 3.3,
+            min: 1.0,
+            max: 10.0,
+            description: "Peak enhancement factor of the assumed JONSWAP sea (spectrum = 0)",
+        },
+    ]
+}
+
 /// Parameter values seen at `exit_initialization`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {

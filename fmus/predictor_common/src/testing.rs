@@ -231,3 +231,139 @@ pub fn check_contract<P: Predictor>(resource_dir: Option<&Path>, extra: &[(u32, 
     }
     assert_eq!(va, vb);
 }
+
+/// The weight-set tests of a predictor that ships one set per input chain
+/// (`<stem>_<tag>.safetensors`, a public `sets` list and the `net` in use): each shipped set is
+/// chosen by its chain, and chains no set was fitted for are refused naming the parameter.
+/// Expands to a test module in the calling test file.
+#[macro_export]
+macro_rules! weight_set_selection_tests {
+    ($fmu:ty, $stem:expr) => {
+        mod weight_set_selection {
+            fn resources() -> ::std::path::PathBuf {
+                ::std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("resources")
+            }
+
+            /// The sensor defaults (0.2 × the test-sea std per 0.1 s sample; Eq. 21 at 0.8 rad/s).
+            fn chain(tag: &str) -> $crate::InputChain {
+                let noisy = [0.063, 2.39e-3];
+                match tag {
+                    "clean" => $crate::InputChain::CLEAN,
+                    "noisy" => $crate::InputChain {
+                        noise_std: noisy,
+                        eq21: false,
+                        omega_n: 0.8,
+                    },
+                    _ => $crate::InputChain {
+                        noise_std: noisy,
+                        eq21: true,
+                        omega_n: 0.8,
+                    },
+                }
+            }
+
+            /// Run 300 samples of the test motion through the FMU configured for `c`; the prediction
+            /// and the chain tag of the set in use.
+            fn run(c: &$crate::InputChain) -> (f64, String) {
+                let (mut m, mut v) = $crate::testing::instantiate::<$fmu>(
+                    Some(&resources()),
+                    2.0,
+                    &$crate::testing::chain_settings(c),
+                )
+                .unwrap();
+                for k in 0..300 {
+                    let t = k as f64 * 0.1;
+                    let x = $crate::testing::test_motion(t);
+                    ::fmi2_export::Values::set_real(&mut v, $crate::vr::HEAVE, x[0]);
+                    ::fmi2_export::Values::set_real(&mut v, $crate::vr::PITCH, x[1]);
+                    ::fmi2_export::Model::do_step(
+                        &mut m,
+                        &mut v,
+                        t,
+                        0.1,
+                        &mut ::fmi2_export::NoLog,
+                    )
+                    .unwrap();
+                }
+                let used = m
+                    .predictor
+                    .sets
+                    .iter()
+                    .find(|s| std::sync::Arc::ptr_eq(&s.1, &m.predictor.net))
+                    .map(|s| s.0.chain.tag().to_string())
+                    .unwrap();
+                (
+                    ::fmi2_export::Values::real(&v, $crate::vr::HEAVE_PRED),
+                    used,
+                )
+            }
+
+            #[test]
+            fn every_shipped_set_is_chosen_by_its_chain() {
+                let mut preds = vec![];
+                for tag in $crate::weights::SET_TAGS {
+                    assert!(
+                        resources()
+                            .join($crate::weights::set_file($stem, tag))
+                            .exists(),
+                        "no {tag} set shipped"
+                    );
+                    let (p, used) = run(&chain(tag));
+                    assert_eq!(used, tag, "the {tag} chain ran the {used} set");
+                    preds.push(p);
+                }
+                // Three different networks.
+                assert!(
+                    preds[0] != preds[1] && preds[1] != preds[2] && preds[0] != preds[2],
+                    "{preds:?}"
+                );
+            }
+
+            #[test]
+            fn chains_no_set_was_fitted_for_are_refused() {
+                let res = resources();
+                // Filtered but noise-free: no set.
+                $crate::testing::check_refuses_chain::<$fmu>(
+                    Some(&res),
+                    &[],
+                    &$crate::InputChain {
+                        eq21: true,
+                        ..$crate::InputChain::CLEAN
+                    },
+                );
+                // Ten times the fitted noise: refused naming noise_heave.
+                let mut c = chain("noisy_eq21");
+                c.noise_std[0] *= 10.0;
+                match $crate::testing::instantiate::<$fmu>(
+                    Some(&res),
+                    2.0,
+                    &$crate::testing::chain_settings(&c),
+                ) {
+                    Err(::fmi2_export::ModelError::Error(m)) => {
+                        assert!(m.contains("noise_heave"), "{m}")
+                    }
+                    other => panic!("accepted: {:?}", other.map(|_| ())),
+                }
+                // Another Eq. 21 cut-off: refused naming omega_n.
+                let c = $crate::InputChain {
+                    omega_n: 1.2,
+                    ..chain("noisy_eq21")
+                };
+                match $crate::testing::instantiate::<$fmu>(
+                    Some(&res),
+                    2.0,
+                    &$crate::testing::chain_settings(&c),
+                ) {
+                    Err(::fmi2_export::ModelError::Error(m)) => {
+                        assert!(m.contains("omega_n"), "{m}")
+                    }
+                    other => panic!("accepted: {:?}", other.map(|_| ())),
+                }
+                // Half the fitted noise is still the noisy set.
+                let mut c = chain("noisy");
+                c.noise_std = [c.noise_std[0] * 0.6, c.noise_std[1] * 0.6];
+                assert_eq!(run(&c).1, "noisy");
+            }
+        }
+    };
+}

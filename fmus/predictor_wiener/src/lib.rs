@@ -387,31 +387,8 @@ impl Predictor for Wiener {
         "Barge heave/pitch predictor: optimal finite-window linear (Wiener) predictor for the declared input chain (noise, Eq. 21), spectrum from JONSWAP x RAOs or estimated from the input";
 
     fn extra_parameters() -> Vec<ParamSpec> {
-        vec![
-            ParamSpec {
-                name: "hs",
-                unit: "m",
-                start: 3.0,
-                min: 0.01,
-                max: 20.0,
-                description: "Significant wave height of the assumed JONSWAP sea (spectrum = 0)",
-            },
-            ParamSpec {
-                name: "tp",
-                unit: "s",
-                start: 12.0,
-                min: 3.0,
-                max: 30.0,
-                description: "Peak period of the assumed JONSWAP sea (spectrum = 0)",
-            },
-            ParamSpec {
-                name: "gamma",
-                unit: "",
-                start: 3.3,
-                min: 1.0,
-                max: 10.0,
-                description: "Peak enhancement factor of the assumed JONSWAP sea (spectrum = 0)",
-            },
+        let mut v = predictor_common::assumed_sea_parameters().to_vec();
+        v.extend([
             ParamSpec {
                 name: "window",
                 unit: "s",
@@ -460,7 +437,8 @@ impl Predictor for Wiener {
                 max: 100.0,
                 description: "Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)",
             },
-        ]
+        ]);
+        v
     }
 
     fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
@@ -487,9 +465,11 @@ impl Predictor for Wiener {
         self.source = match spectrum {
             x if x == 0.0 => SpectrumSource::Preset,
             x if x == 1.0 => SpectrumSource::Estimated,
-            x => return Err(ModelError::Error(format!(
+            x => {
+                return Err(ModelError::Error(format!(
                 "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
-            ))),
+            )))
+            }
         };
         self.n = n;
         self.chain = cfg.chain;
