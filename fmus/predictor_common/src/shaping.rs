@@ -108,3 +108,26 @@ mod tests {
         assert!(Notch::new(0.0, 3.0, dt).is_none());
     }
 }
+
+/// The notch's parameters (`notch_omega`, `notch_q`), declared once for every predictor that
+/// offers the shaping; they follow the predictor's own parameters.
+pub fn notch_parameters() -> [crate::ParamSpec; 2] {
+    [
+        crate::ParamSpec {
+            name: "notch_omega",
+            unit: "rad/s",
+            start: 0.0,
+            min: 0.0,
+            max: 10.0,
+            description: "Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)",
+        },
+        crate::ParamSpec {
+            name: "notch_q",
+            unit: "",
+            start: 3.0,
+            min: 0.1,
+            max: 100.0,
+            description: "Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)",
+        },
+    ]
+}

@@ -142,23 +142,8 @@ impl Predictor for Kalman {
                 max: 2.0,
                 description: "Second-order stages per band: 1 = one damped resonator, 2 = a resonator driven by a second one (spectrum falls off twice as fast)",
             },
-            ParamSpec {
-                name: "notch_omega",
-                unit: "rad/s",
-                start: 0.0,
-                min: 0.0,
-                max: 10.0,
-                description: "Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)",
-            },
-            ParamSpec {
-                name: "notch_q",
-                unit: "",
-                start: 3.0,
-                min: 0.1,
-                max: 100.0,
-                description: "Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)",
-            },
         ]);
+        v.extend(predictor_common::shaping::notch_parameters());
         v
     }
 

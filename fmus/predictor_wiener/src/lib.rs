@@ -421,23 +421,8 @@ impl Predictor for Wiener {
                 max: 3600.0,
                 description: "Interval between refits of the estimated spectrum (spectrum = 1)",
             },
-            ParamSpec {
-                name: "notch_omega",
-                unit: "rad/s",
-                start: 0.0,
-                min: 0.0,
-                max: 10.0,
-                description: "Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)",
-            },
-            ParamSpec {
-                name: "notch_q",
-                unit: "",
-                start: 3.0,
-                min: 0.1,
-                max: 100.0,
-                description: "Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)",
-            },
         ]);
+        v.extend(predictor_common::shaping::notch_parameters());
         v
     }
 
