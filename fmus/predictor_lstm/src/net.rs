@@ -23,7 +23,7 @@ use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::path::Path;
-use wide::f32x4;
+use wide::{f32x4, CmpLt};
 
 pub use predictor_common::weights::{WeightsError, MAX_SIZE};
 
@@ -327,11 +327,24 @@ fn sigmoid(v: f32x4) -> f32x4 {
     f32x4::ONE / (f32x4::ONE + (-v).exp())
 }
 
-/// tanh(v) = 2·σ(2v) − 1 (absolute error a few f32 ulps of 1).
+/// tanh with a small relative error everywhere: for |v| < 0.625 the odd polynomial
+/// v + v·s·P(s), s = v², of the Cephes `tanhf` (relative error about 1e-7), beyond it
+/// 2·σ(2v) − 1. The polynomial matters near 0, where 2·σ(2v) − 1 cancels to an absolute error
+/// of a few ulps of 1: a network run in its near-linear range (the fitted weight sets) would
+/// see that as a large relative error of every hidden state.
 #[inline(always)]
 fn tanh(v: f32x4) -> f32x4 {
     let two = f32x4::splat(2.0);
-    two * sigmoid(two * v) - f32x4::ONE
+    let large = two * sigmoid(two * v) - f32x4::ONE;
+    let s = v * v;
+    let p = (((f32x4::splat(-5.704_988_7e-3) * s + f32x4::splat(2.063_908_9e-2)) * s
+        - f32x4::splat(5.373_971_6e-2))
+        * s
+        + f32x4::splat(1.333_144_2e-1))
+        * s
+        - f32x4::splat(3.333_328_2e-1);
+    let small = p * s * v + v;
+    v.abs().cmp_lt(f32x4::splat(0.625)).blend(small, large)
 }
 
 /// Dense layer in f32, eight accumulators per row (vectorised by the compiler):
