@@ -335,6 +335,16 @@ enum StateBytes {
 }
 
 /// Remove every occurrence of `dir` and the byte before it.
+/// The body of a serialized state (`fmi2_export::instance::serialize_snapshot`): what follows
+/// magic, format, GUID, body length and SHA-256. The checksum covers the unpack directory the
+/// body names, so two importers' states are compared body to body.
+fn state_body(bytes: &[u8]) -> &[u8] {
+    let glen = bytes
+        .get(12..16)
+        .map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+    bytes.get(16 + glen + 40..).unwrap_or(bytes)
+}
+
 fn without_dir(bytes: &[u8], dir: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -579,10 +589,12 @@ fn cross_check(path: &Path, max_steps: Option<usize>) -> Figures {
     } else if fmi_bytes == master_bytes {
         StateBytes::Equal
     } else if without_dir(
-        &fmi_bytes,
+        state_body(&fmi_bytes),
         import.archive_path().as_os_str().as_encoded_bytes(),
-    ) == without_dir(&master_bytes, lib.root().as_os_str().as_encoded_bytes())
-    {
+    ) == without_dir(
+        state_body(&master_bytes),
+        lib.root().as_os_str().as_encoded_bytes(),
+    ) {
         StateBytes::EqualUpToUnpackDir
     } else {
         StateBytes::Different
