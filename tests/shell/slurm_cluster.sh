@@ -139,7 +139,7 @@ write_sweep() { # write_sweep <file> <output folder>
         printf 'seed_variables = ["barge.seed"]\n'
         for i in 1 2 3 4 5 6; do
             printf '\n[[case]]\nname = "seed%s"\nseed = %s\n' "$i" "$i"
-            [ "$i" = 6 ] && printf 'stop = 200.0\n'
+            [ "$i" = 6 ] && printf 'stop = 3000.0\n'
         done
     } > "$1"
 }
@@ -159,7 +159,7 @@ for _ in $(seq 1200); do
     sleep 0.1
 done
 [ "$state" = RUNNING ] || fail "array task ${job}_5 never ran (state '$state')"
-sleep 1
+sleep 0.3
 scancel "${job}_5" || fail "scancel ${job}_5"
 echo "cancelled ${job}_5 while it ran"
 "$MASTER" slurm status "$job" || fail "slurm status $job"
