@@ -6,7 +6,7 @@ project did not write: pythonfmu's C++ FMI layer, binaries from the PyPI wheel -
 
   1. spring_alone.ssd  (SpringDamper, parameters set by the .ssd, free response)
   2. sine_spring.ssd   (SineSource -> SpringDamper.force), master Jacobi and Gauss-Seidel
-  3. faulty.ssd        (FaultyGain returns fmi2Discard / raises -> fmi2Fatal at step 50)
+  3. faulty.ssd        (FaultyGain returns fmi2Discard and asks to terminate / raises -> fmi2Fatal at step 50)
   4. sine_spring.ssd   checkpoint at 4 s and restart: bit-identical to the straight run
 
 through `sahc-master run`, and the same FMUs with the same step through fmpy.simulate_fmu and a
@@ -259,25 +259,39 @@ def main():
     rc, err = run_master(args, fmu_dir, "faulty.ssd", ref_out, ["--set", "gain.fail_at_step=0"])
     rep.check("faulty[none]", rc == 0, f"run without fault: exit {rc} {err.strip()[-200:]}")
     ref_rows = read_csv(ref_out)[1] if rc == 0 else []
+    # fmi2Discard: pythonfmu answers fmi2GetBooleanStatus(fmi2Terminated) with true, so the
+    # master ends the run there (exit 0, the step recorded, named in the summary and stats.json);
+    # Fatal stays a simulation failure (exit 3, rows up to the failing step kept).
     for kind, status in ((1, "fmi2Discard"), (2, "Fatal")):
         case = f"faulty[{status}]"
+        ended = kind == 1
         out = os.path.join(work, f"faulty_{kind}.csv")
         rc, err = run_master(args, fmu_dir, "faulty.ssd", out,
                              ["--set", "gain.fail_at_step=50", "--set", f"gain.fail_kind={kind}"])
-        rep.check(case, rc == 3, f"exit code {rc} (3 = simulation failure expected)")
-        rep.check(case, "gain" in err and status in err and "t = 0.49 s" in err,
-                  f"error names instance, status and time: {err.strip().splitlines()[0] if err.strip() else ''!r}")
+        if ended:
+            rep.check(case, rc == 0, f"exit code {rc} (0 = ended by the model expected)")
+            rep.check(case, "terminated by the model: gain at t = 0.49 s" in err,
+                      f"summary names instance and time: {err.strip().splitlines()[-1] if err.strip() else ''!r}")
+        else:
+            rep.check(case, rc == 3, f"exit code {rc} (3 = simulation failure expected)")
+            rep.check(case, "gain" in err and status in err and "t = 0.49 s" in err,
+                      f"error names instance, status and time: {err.strip().splitlines()[0] if err.strip() else ''!r}")
         if os.path.exists(out):
             m, rows = read_csv(out)
-            rep.check(case, len(rows) == 1 + 50, f"{len(rows) - 1} data rows kept (t = 0 .. 0.49 s, 50 expected)")
+            want = 51 if ended else 50
+            rep.check(case, len(rows) == 1 + want, f"{len(rows) - 1} data rows kept ({want} expected)")
             rep.check(case, all(np.all(np.isfinite(v)) for v in m.values()), "kept rows are finite")
-            rep.check(case, rows == ref_rows[:len(rows)], "kept rows equal the first rows of the run without fault")
+            rep.check(case, rows[:51] == ref_rows[:51], "rows up to the failing step equal the run without fault")
         else:
             rep.check(case, False, f"{out}: no result file")
         stats = out + ".stats.json"
         if os.path.exists(stats):
             s = json.load(open(stats))
-            rep.check(case, bool(s.get("error")) and "gain" in s["error"], f"stats.json error: {str(s.get('error'))[:90]!r}")
+            if ended:
+                t = s.get("terminated_by_model") or {}
+                rep.check(case, t.get("instance") == "gain", f"stats.json terminated_by_model: {t!r}")
+            else:
+                rep.check(case, bool(s.get("error")) and "gain" in s["error"], f"stats.json error: {str(s.get('error'))[:90]!r}")
         else:
             rep.check(case, False, f"{stats}: missing")
         left = [x for x in os.listdir(work) if x.endswith(".tmp")]

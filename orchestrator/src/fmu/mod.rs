@@ -963,7 +963,8 @@ impl Slave for FmuSlave {
         let mut t = f64::NAN;
         // SAFETY: live instance; t is a valid out-pointer.
         let s = unsafe { f(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
-        (s == FMI2_OK).then_some(t)
+        // A slave that does not know its time (some report OK with NaN) is not checked.
+        (s == FMI2_OK && t.is_finite()).then_some(t)
     }
     fn terminate(&mut self) -> Result<(), SlaveError> {
         self.guard("fmi2Terminate")?;
