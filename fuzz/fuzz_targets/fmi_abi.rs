@@ -491,8 +491,15 @@ impl<'h, M: Model> Run<'h, M> {
                         }
                     }
                     let p = bytes.as_ptr() as *const fmi2Byte;
+                    // DeSerialize never writes into a non-null *FMUstate (it may be stale); it
+                    // returns a new state, and the one it displaced stays this importer's to free.
+                    let old = self.states[i];
                     let s =
                         abi::de_serialize_fmu_state::<M>(c, p, bytes.len(), &mut self.states[i]);
+                    if !old.is_null() && self.states[i] != old {
+                        let mut o = old;
+                        let _ = abi::free_fmu_state::<M>(c, &mut o);
+                    }
                     if s == fmi2OK && u.arbitrary::<u8>().unwrap_or(0) % 2 == 0 {
                         let s2 = abi::set_fmu_state::<M>(c, self.states[i]);
                         status_ok(s2);
