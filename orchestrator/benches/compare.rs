@@ -66,7 +66,8 @@ fn build_chain_fmu(dir: &Path, id: &str, define: &str) -> PathBuf {
     let opt = zip::write::SimpleFileOptions::default();
     z.start_file("modelDescription.xml", opt).unwrap();
     z.write_all(&md).unwrap();
-    z.start_file(format!("binaries/linux64/{id}.so"), opt).unwrap();
+    z.start_file(format!("binaries/linux64/{id}.so"), opt)
+        .unwrap();
     z.write_all(&std::fs::read(&so).unwrap()).unwrap();
     z.add_directory("resources/", opt).unwrap();
     z.finish().unwrap();
@@ -100,7 +101,11 @@ impl Chain {
         let conns: Vec<Connection> = (1..self.k)
             .map(|i| Connection {
                 from: Endpoint {
-                    instance: if i == 1 { "d0".into() } else { format!("f{}", i - 1) },
+                    instance: if i == 1 {
+                        "d0".into()
+                    } else {
+                        format!("f{}", i - 1)
+                    },
                     variable: if i == 1 { "x".into() } else { "y".into() },
                 },
                 to: Endpoint {
@@ -116,8 +121,16 @@ impl Chain {
             strong_coupling: StrongCoupling::default(),
         };
         let rec = Recording::Variables(vec![]);
-        let mut e = Execution::new(self.slaves(), vec![1; self.k], &conns, cfg, 0.0, self.h, &rec)
-            .expect("execution");
+        let mut e = Execution::new(
+            self.slaves(),
+            vec![1; self.k],
+            &conns,
+            cfg,
+            0.0,
+            self.h,
+            &rec,
+        )
+        .expect("execution");
         e.set_step_timing(StepTiming::Off);
         e.initialize(&[], None).expect("initialize");
         e.run_until(self.steps / 10, &mut [], None, &mut |_| {})
@@ -189,11 +202,17 @@ impl Chain {
 /// The salvage OSP file with the barge's oracle outputs in place of sensor and predictor,
 /// written into `dir` with the FMUs under `resources/`.
 fn salvage_osp(dir: &Path, fmu_dir: &Path) -> Option<PathBuf> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/OspSystemStructure.xml");
+    let src =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/OspSystemStructure.xml");
     let text = std::fs::read_to_string(&src).ok()?;
     let res = dir.join("resources");
     std::fs::create_dir_all(&res).ok()?;
-    for id in ["barge_motion", "sahc_cylinder", "sling_set", "wreck_dynamics"] {
+    for id in [
+        "barge_motion",
+        "sahc_cylinder",
+        "sling_set",
+        "wreck_dynamics",
+    ] {
         let f = fmu_dir.join(format!("{id}.fmu"));
         if !f.is_file() {
             println!("salvage system: {} not packaged, skipped", f.display());
@@ -229,7 +248,9 @@ fn salvage_osp(dir: &Path, fmu_dir: &Path) -> Option<PathBuf> {
             }
             continue;
         }
-        if l.starts_with("<Simulator name=\"sensor\"") || l.starts_with("<Simulator name=\"predictor\"") {
+        if l.starts_with("<Simulator name=\"sensor\"")
+            || l.starts_with("<Simulator name=\"predictor\"")
+        {
             if !l.ends_with("/>") {
                 skip_until = Some("</Simulator>");
                 drop_block = true;
@@ -275,7 +296,11 @@ fn salvage_master(osp: &Path, steps: u64, kind: AlgorithmKind) -> f64 {
 /// Seconds per step reported by the libcosim script, `None` (with a note) if it failed.
 fn libcosim(py: &str, args: &[String], steps: u64) -> Option<f64> {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/python/libcosim_bench.py");
-    match std::process::Command::new(py).arg(&script).args(args).output() {
+    match std::process::Command::new(py)
+        .arg(&script)
+        .args(args)
+        .output()
+    {
         Ok(o) if o.status.success() => {
             let s = String::from_utf8_lossy(&o.stdout);
             let secs: f64 = s.split_whitespace().nth(1)?.parse().ok()?;
@@ -284,7 +309,11 @@ fn libcosim(py: &str, args: &[String], steps: u64) -> Option<f64> {
         Ok(o) => {
             println!(
                 "  libcosim failed: {}",
-                String::from_utf8_lossy(&o.stderr).trim().lines().last().unwrap_or("")
+                String::from_utf8_lossy(&o.stderr)
+                    .trim()
+                    .lines()
+                    .last()
+                    .unwrap_or("")
             );
             None
         }
@@ -330,7 +359,9 @@ fn ratio(a: &Series, b: &Series) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let rounds: usize = arg(&args, "--rounds").and_then(|v| v.parse().ok()).unwrap_or(3);
+    let rounds: usize = arg(&args, "--rounds")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
     let chain_steps: u64 = arg(&args, "--chain-steps")
         .and_then(|v| v.parse().ok())
         .unwrap_or(20_000);
@@ -405,8 +436,16 @@ fn main() {
             c_lc.push(libcosim(py, &a, chain_steps));
         }
         if let Some(osp) = &osp {
-            s_ja.push(Some(salvage_master(osp, salvage_steps, AlgorithmKind::Jacobi)));
-            s_gs.push(Some(salvage_master(osp, salvage_steps, AlgorithmKind::GaussSeidel)));
+            s_ja.push(Some(salvage_master(
+                osp,
+                salvage_steps,
+                AlgorithmKind::Jacobi,
+            )));
+            s_gs.push(Some(salvage_master(
+                osp,
+                salvage_steps,
+                AlgorithmKind::GaussSeidel,
+            )));
             if let Some(py) = &python {
                 let a: Vec<String> = vec![
                     "system".into(),
@@ -422,13 +461,23 @@ fn main() {
         "\nsahc-master vs raw FFI vs libcosim: {rounds} interleaved rounds, median (min); load average (1 min) {load_before} before, {load_after} after; {} CPU(s)",
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
     );
-    println!(
-        "\nchain: Dahlquist -> 14 Feedthrough, h = 1 ms, {chain_steps} steps, per macro step"
-    );
+    println!("\nchain: Dahlquist -> 14 Feedthrough, h = 1 ms, {chain_steps} steps, per macro step");
     println!("  raw FFI floor (same calls)       {}", us(c_raw));
-    println!("  sahc-master Gauss-Seidel         {}   {}x floor", us(c_gs), ratio(c_gs, c_raw));
-    println!("  sahc-master Jacobi               {}   {}x floor", us(c_ja), ratio(c_ja, c_raw));
-    println!("  libcosim (Jacobi, worker pool)   {}   {}x floor", us(c_lc), ratio(c_lc, c_raw));
+    println!(
+        "  sahc-master Gauss-Seidel         {}   {}x floor",
+        us(c_gs),
+        ratio(c_gs, c_raw)
+    );
+    println!(
+        "  sahc-master Jacobi               {}   {}x floor",
+        us(c_ja),
+        ratio(c_ja, c_raw)
+    );
+    println!(
+        "  libcosim (Jacobi, worker pool)   {}   {}x floor",
+        us(c_lc),
+        ratio(c_lc, c_raw)
+    );
     println!(
         "  libcosim / sahc-master: {} (Jacobi), {} (Gauss-Seidel)",
         ratio(c_lc, c_ja),
@@ -440,12 +489,30 @@ fn main() {
         );
         let rtf = |s: &Series| {
             s.median()
-                .map(|v| format!("real-time factor {:.0}, {:.2} s wall", 0.005 / v, v * salvage_steps as f64))
+                .map(|v| {
+                    format!(
+                        "real-time factor {:.0}, {:.2} s wall",
+                        0.005 / v,
+                        v * salvage_steps as f64
+                    )
+                })
                 .unwrap_or_default()
         };
-        println!("  sahc-master Jacobi               {}   {}", us(s_ja), rtf(s_ja));
-        println!("  sahc-master Gauss-Seidel         {}   {}", us(s_gs), rtf(s_gs));
-        println!("  libcosim (Jacobi, worker pool)   {}   {}", us(s_lc), rtf(s_lc));
+        println!(
+            "  sahc-master Jacobi               {}   {}",
+            us(s_ja),
+            rtf(s_ja)
+        );
+        println!(
+            "  sahc-master Gauss-Seidel         {}   {}",
+            us(s_gs),
+            rtf(s_gs)
+        );
+        println!(
+            "  libcosim (Jacobi, worker pool)   {}   {}",
+            us(s_lc),
+            rtf(s_lc)
+        );
         println!(
             "  sahc-master / libcosim: {} (Jacobi), {} (Gauss-Seidel)",
             ratio(s_ja, s_lc),
@@ -453,8 +520,13 @@ fn main() {
         );
     }
     match oms {
-        Some(true) => println!("\nOMSimulator: importable, but its runs are not wired into this bench"),
-        Some(false) => println!("\nOMSimulator: OMSimPython not importable in {}: not run", python.as_deref().unwrap_or("")),
+        Some(true) => {
+            println!("\nOMSimulator: importable, but its runs are not wired into this bench")
+        }
+        Some(false) => println!(
+            "\nOMSimulator: OMSimPython not importable in {}: not run",
+            python.as_deref().unwrap_or("")
+        ),
         None => {}
     }
 }

@@ -44,7 +44,12 @@ fn fmu_dir() -> Option<PathBuf> {
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
     let d = target.join("fmu");
-    let need = ["barge_motion", "sahc_cylinder", "sling_set", "wreck_dynamics"];
+    let need = [
+        "barge_motion",
+        "sahc_cylinder",
+        "sling_set",
+        "wreck_dynamics",
+    ];
     if need.iter().all(|n| d.join(format!("{n}.fmu")).is_file()) {
         Some(d)
     } else {
@@ -207,7 +212,10 @@ fn results_are_bit_identical_with_logging_on_and_off() {
     let j: serde_json::Value = serde_json::from_str(&stats).unwrap();
     let inst = j["instances"].as_array().unwrap();
     for i in inst {
-        assert!(i["log"]["warnings"].is_u64() && i["log"]["errors"].is_u64(), "{i}");
+        assert!(
+            i["log"]["warnings"].is_u64() && i["log"]["errors"].is_u64(),
+            "{i}"
+        );
     }
     let cyl = inst.iter().find(|i| i["instance"] == "sahc_1").unwrap();
     assert!(cyl["log"]["info"].as_u64().unwrap() >= 4000, "{cyl}");

@@ -160,7 +160,8 @@ fn salvage_ssp_packed_and_run_by_the_cli() {
     }
     let dir = tempfile::tempdir().unwrap();
     let ssp = dir.path().join("salvage.ssp");
-    let ssd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/predictor_kalman.ssd");
+    let ssd =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/predictor_kalman.ssd");
     let master = env!("CARGO_BIN_EXE_sahc-master");
     let o = std::process::Command::new(master)
         .arg("pack")

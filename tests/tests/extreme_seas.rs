@@ -341,7 +341,11 @@ fn check(rows: &[Summary], lim: &Limits) {
         // Open defect (docs/HARDENING.md, "Missing / known limits"): in the beyond-design sea
         // the passive (PHC) cylinders now overtravel to 2.631 m, 1.052 x stroke, where the
         // recorded table has 2.620 m; until the cause is found that one case is held to 1.06.
-        let reach = if r.preset == 0 && r.mode == 1 { 1.06 } else { 1.05 };
+        let reach = if r.preset == 0 && r.mode == 1 {
+            1.06
+        } else {
+            1.05
+        };
         assert!(
             r.max_abs_xc_m <= reach * stroke,
             "{id}: |x_c| {} m beyond the end stops' reach {reach} x {stroke} m",

@@ -499,7 +499,8 @@ impl Model for BargeMotion {
         let cfg = Self::read_config(values, self.resource_dir.as_deref())?;
         self.record = Some(Arc::new(cfg.build()?));
         let source = cfg.source.clone();
-        let msg = move || match &source {
+        let msg = move || {
+            match &source {
             Source::Synthesis { sea, seed, duration_s, dt_s, rao_path, .. } => format!(
                 "JONSWAP Hs {} m, Tp {} s, gamma {}, seed {seed}, {duration_s} s at {dt_s} s (periodic), RAO {}",
                 sea.hs_m,
@@ -508,6 +509,7 @@ impl Model for BargeMotion {
                 rao_path.display()
             ),
             Source::Replay { series_path } => format!("replay {}", series_path.display()),
+        }
         };
         self.config = Some(cfg);
         log.log_with(LogLevel::Ok, "logEvents", &msg);

@@ -34,7 +34,10 @@ fn run(dt_s: f64, seconds: f64) -> (f64, f64, f64) {
 }
 
 fn main() {
-    let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    let args: Vec<f64> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
     let dt_ms = args.first().copied().unwrap_or(1.0);
     let seconds = args.get(1).copied().unwrap_or(200.0);
     let mut best = f64::INFINITY;

@@ -123,7 +123,12 @@ impl SahcCylinder {
     }
 
     /// [`Self::advance`] with the compensation reference x_c,ref [m] given.
-    pub fn advance_to_reference(&mut self, t_end_s: f64, x_ref: f64, tension_n: f64) -> (bool, bool) {
+    pub fn advance_to_reference(
+        &mut self,
+        t_end_s: f64,
+        x_ref: f64,
+        tension_n: f64,
+    ) -> (bool, bool) {
         let mut stroke = false;
         let mut valve = self.params.mode == Mode::Active && self.pid_state.saturated;
         while let Some(s) = self.grid.next(t_end_s) {

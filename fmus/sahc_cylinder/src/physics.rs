@@ -414,9 +414,7 @@ pub fn derivatives_gas(p: &Params, s: &State, tension_n: f64, x_v_m: f64, p_gas_
     match p.mode {
         Mode::Locked => State::default(),
         Mode::Passive => {
-            let f = 2.0 * p.area_passive_m2 * p_gas_pa
-                - tension_n
-                - p.damping_n_s_m * s.v_m_s
+            let f = 2.0 * p.area_passive_m2 * p_gas_pa - tension_n - p.damping_n_s_m * s.v_m_s
                 + end_stop_force(p, s.x_m, s.v_m_s);
             State {
                 x_m: s.v_m_s,
@@ -653,7 +651,10 @@ mod tests {
         // states across the stroke (end stops included), laminar and turbulent orifice, both
         // valve directions, the pressure clamp, passive and active mode
         for mode in [Mode::Passive, Mode::Active] {
-            let p = Params { mode, ..Params::table3() };
+            let p = Params {
+                mode,
+                ..Params::table3()
+            };
             for &x in &[-2.7, -1.2, 0.0, 0.004, 1.9, 2.6] {
                 let gas = GasExpansion::at(&p, x + 1e-3);
                 for &(v, p1, p2) in &[
@@ -663,7 +664,12 @@ mod tests {
                     (0.2, 12e6, 7e6),
                 ] {
                     for &xv in &[0.0, 0.03, -0.07, 0.2] {
-                        let s = State { x_m: x, v_m_s: v, p1_pa: p1, p2_pa: p2 };
+                        let s = State {
+                            x_m: x,
+                            v_m_s: v,
+                            p1_pa: p1,
+                            p2_pa: p2,
+                        };
                         let t = 5.2e6;
                         let a = derivatives(&p, &s, t, xv);
                         let b = HeldRhs::new(&p, &gas, t, xv).eval(&s);

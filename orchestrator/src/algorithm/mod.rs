@@ -757,7 +757,8 @@ impl FixedStepAlgorithm {
             }
         } else {
             // the plain exchange: factor·y + offset from the precomputed source index
-            for ((b, &src), &(f, o)) in p.real_in.buf.iter_mut().zip(&p.real_in.src).zip(&p.real_fo) {
+            for ((b, &src), &(f, o)) in p.real_in.buf.iter_mut().zip(&p.real_in.src).zip(&p.real_fo)
+            {
                 *b = ex.reals.get(src).copied().unwrap_or(f64::NAN) * f + o;
             }
         }

@@ -502,9 +502,8 @@ impl FmuSlave {
             let ptrs: Vec<fmi2String> = cats.iter().map(|c| c.as_ptr()).collect();
             // SAFETY: live instance; `ptrs` holds cats.len() NUL-terminated strings alive
             // across the call.
-            let s = unsafe {
-                (slave.lib.api.set_debug_logging)(slave.c, 1, ptrs.len(), ptrs.as_ptr())
-            };
+            let s =
+                unsafe { (slave.lib.api.set_debug_logging)(slave.c, 1, ptrs.len(), ptrs.as_ptr()) };
             if s != FMI2_OK && s != FMI2_WARNING {
                 let messages = slave.recent_messages();
                 return Err(FmuError::Instantiate {
