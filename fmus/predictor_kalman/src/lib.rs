@@ -152,7 +152,12 @@ impl Predictor for Kalman {
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let e = &cfg.extra;
+        let e: [f64; 12] = cfg.extra.as_slice().try_into().map_err(|_| {
+            ModelError::Error(format!(
+                "predictor_kalman: expected 12 predictor parameters (extra_parameters), found {}",
+                cfg.extra.len()
+            ))
+        })?;
         let (hs_m, tp_s, gamma) = (e[0], e[1], e[2]);
         self.source = match e[3] {
             x if x == 0.0 => SpectrumSource::Preset,

@@ -431,15 +431,13 @@ impl Predictor for Wiener {
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let [hs_m, tp_s, gamma, window_s, spectrum, est_s, refit_s] = [
-            cfg.extra[0],
-            cfg.extra[1],
-            cfg.extra[2],
-            cfg.extra[3],
-            cfg.extra[4],
-            cfg.extra[5],
-            cfg.extra[6],
-        ];
+        let e: [f64; 9] = cfg.extra.as_slice().try_into().map_err(|_| {
+            ModelError::Error(format!(
+                "predictor_wiener: expected 9 predictor parameters (extra_parameters), found {}",
+                cfg.extra.len()
+            ))
+        })?;
+        let [hs_m, tp_s, gamma, window_s, spectrum, est_s, refit_s, notch_omega, notch_q] = e;
         let n = ((window_s / cfg.sample_period_s).round() as usize).max(1);
         if n > 2000 {
             return Err(ModelError::Error(format!(
@@ -463,7 +461,7 @@ impl Predictor for Wiener {
         self.est_len = ((est_s / cfg.sample_period_s).round() as usize).max(n);
         self.refit_every = ((refit_s / cfg.sample_period_s).round() as usize).max(1);
         self.weights = None;
-        self.notch = Notch::new(cfg.extra[7], cfg.extra[8], cfg.sample_period_s);
+        self.notch = Notch::new(notch_omega, notch_q, cfg.sample_period_s);
         match self.source {
             SpectrumSource::Preset => {
                 let rs = ResponseSpectrum::new(
