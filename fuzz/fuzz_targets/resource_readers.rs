@@ -1,5 +1,5 @@
 //! Fuzz the FMUs' resource-file readers on arbitrary bytes: the RAO table
-//! (`barge_motion::rao::RaoTable::from_csv_str`), the replayed time series
+//! (`seakeeping::rao::RaoTable::from_csv_str`), the replayed time series
 //! (`barge_motion::replay::ReplaySeries::from_csv_str`, then `eval` at fuzz-chosen times), the AR
 //! coefficient JSON (`predictor_ar::coefficients::ArCoefficients::from_json_str`) and, with the
 //! `lstm` feature, the LSTM safetensors weights (`predictor_lstm::LstmNet::from_bytes`, then a
@@ -12,7 +12,7 @@
 //! `dt_s` and give a finite trajectory.
 #![no_main]
 
-use barge_motion::rao::RaoTable;
+use seakeeping::rao::RaoTable;
 use barge_motion::replay::ReplaySeries;
 use libfuzzer_sys::fuzz_target;
 use predictor_ar::coefficients::ArCoefficients;

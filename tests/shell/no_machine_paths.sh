@@ -28,7 +28,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 EXCLUDE='^(fuzz/regressions/|fuzz/dicts/|orchestrator/tests/fixtures/|tests/shell/no_machine_paths\.sh$)'
 # file<TAB>regex: example paths that are test vectors, never touched on disk: file-URI parsing,
 # and an absolute sweep output that the sweep reader must refuse (and its row in the doc).
-ALLOW=$'fmus/fmi2/src/uri.rs\t/tmp/(a%20b|a b|dir with %)/
+ALLOW=$'fmi2_export/src/uri.rs\t/tmp/(a%20b|a b|dir with %)/
 orchestrator/tests/untrusted_inputs.rs\t/tmp/x\\.csv
 docs/HARDENING.md\t/tmp/x\\.csv'
 
@@ -78,7 +78,7 @@ must_pass=(
     'a.md:9:files go to the temporary folder (/tmp on Linux)'
     'a.md:10:the network/work/queue and src/root/x, homework/ and roots'
     'a.md:11:/home/<user>/ is a placeholder'
-    'fmus/fmi2/src/uri.rs:12:            "file:///tmp/a%20b/res",'
+    'fmi2_export/src/uri.rs:12:            "file:///tmp/a%20b/res",'
     'docs/HARDENING.md:13:case `output = "/tmp/x.csv"` / `"../../x.csv"`'
 )
 st=0

@@ -1,6 +1,6 @@
 //! A minimal FMI 2.0 Co-Simulation importer for tests: loads every function of the CS API
 //! from a shared library and wraps the calls a test needs. Written from the FMI 2.0.x headers
-//! (`fmi2FunctionTypes.h`), independently of `fmi2-export`.
+//! (`fmi2FunctionTypes.h`), independently of `fmi2_export`.
 #![allow(non_camel_case_types, clippy::missing_safety_doc)]
 
 use std::ffi::{CStr, CString};

@@ -1,7 +1,7 @@
 //! Helpers of the workspace tests (tests/tests/*.rs): where the packaged FMUs are, unpacking
 //! them, and a minimal FMI 2.0 Co-Simulation importer over `libloading`.
 //!
-//! The importer is written here independently of `fmi2-export` (own C types, own callbacks),
+//! The importer is written here independently of `fmi2_export` (own C types, own callbacks),
 //! so the tests check the packaged binaries the way a third-party tool sees them.
 
 pub mod fmi2;

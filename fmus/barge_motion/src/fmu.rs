@@ -2,7 +2,7 @@
 //! barge motion at any communication point. No FFI here; the FMI layer is `fmi2_export`.
 //!
 //! The motion is a pure function of time, built once at `fmi2ExitInitializationMode` from the
-//! parameters: either a JONSWAP synthesis ([`crate::synth`]) on the grid n·synthesis_step,
+//! parameters: either a JONSWAP synthesis ([`seakeeping::synth`]) on the grid n·synthesis_step,
 //! evaluated between grid points by cubic Hermite interpolation with the exact spectral rates
 //! (C1, no stair steps at any communication step), or a replayed CSV ([`crate::replay`]).
 //! A synthesised record is periodic with period N·synthesis_step (= `duration`), so times beyond
@@ -14,12 +14,12 @@
 //! (parameters, seed, RAO file) and a replay re-reads the same file.
 
 use crate::interp::Periodic;
-use crate::rao::RaoTable;
 use crate::replay::ReplaySeries;
-use crate::sea::{fig4_preset, SeaState};
-use crate::synth::{generate, sample_count, BargeSeries};
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
 use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::{fig4_preset, SeaState};
+use seakeeping::synth::{generate, sample_count, BargeSeries};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -1,47 +1,17 @@
-//! Salvage barge heave and pitch in head seas (Zhang et al. 2023, Sect. 2.3, Fig. 4, Table 1).
+//! The `barge_motion` FMU: salvage barge heave and pitch in head seas, synthesised from a
+//! JONSWAP sea and the barge's RAOs ([`seakeeping`]) or replayed from a CSV.
 //!
-//! * [`sea`]: JONSWAP spectrum and the nine Fig. 4 sea states;
-//! * [`rao`]: the Capytaine RAO table (140 × 56 m box, 3.6 m draft) and its interpolation;
-//! * [`synth`]: seeded irregular-sea synthesis of heave, pitch and their exact rates;
-//! * [`lifter_dz`]: vertical motion of a lifter at x on the barge (paper Eq. 3).
-//!
-//! Sign conventions: heave positive up [m]; pitch in the PAPER's convention (Eq. 3, positive
-//! raises the +x end) [rad]; head seas, waves travel towards +x. The RAO table itself keeps
-//! Capytaine's convention (θ_paper = −θ_table).
+//! * [`fmu`]: the variable table and stepping;
+//! * [`replay`]: a recorded series, interpolated C1 ([`interp`]);
+//! * [`restore`]: checks on a restored FMU state.
 #![deny(unsafe_code)]
 
 pub mod fmu;
 pub mod interp;
-pub mod rao;
 pub mod replay;
 pub mod restore;
-pub mod sea;
-pub mod synth;
 
 pub use fmu::BargeMotion;
-pub use rao::{RaoError, RaoTable};
-pub use rustfft::num_complex::Complex64;
-pub use sea::{jonswap, Preset, Role, SeaState, FIG4_PRESETS};
-pub use synth::{generate, BargeSeries};
-
-/// Vertical displacement [m] of a point at longitudinal position `x_m` [m] from the centre of
-/// gravity, for barge heave `heave_m` [m] and pitch `pitch_rad` [rad] in the paper's convention:
-///
-/// Δz = z_b + x·θ  (first-order form of Eq. 3, z′ = x·sin θ + z_b; the relative difference
-/// θ²/6 is below 1e-4 for |θ| < 1.4°, and linear RAO theory is first order anyway).
-pub fn lifter_dz(heave_m: f64, pitch_rad: f64, x_m: f64) -> f64 {
-    heave_m + x_m * pitch_rad
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn lifter_dz_sign() {
-        // positive paper pitch raises the +x end
-        assert_eq!(super::lifter_dz(0.0, 0.01, 40.0), 0.4);
-        assert_eq!(super::lifter_dz(0.5, 0.01, -40.0), 0.5 - 0.4);
-    }
-}
 
 #[cfg(test)]
 fmi2_export::conformance_tests!(BargeMotion);

@@ -13,7 +13,7 @@
 //! no wrap: a recording is not periodic).
 
 use crate::interp::{catmull_rom_slopes, hermite};
-use crate::synth::BargeSeries;
+use seakeeping::synth::BargeSeries;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

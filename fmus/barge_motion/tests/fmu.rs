@@ -2,11 +2,12 @@
 //! shift, replay round trip and errors, reproducibility, state serialisation.
 
 use barge_motion::fmu::vr;
-use barge_motion::rao::RaoTable;
 use barge_motion::replay::write_csv;
-use barge_motion::synth::generate;
-use barge_motion::{BargeMotion, SeaState};
+use barge_motion::BargeMotion;
 use fmi2_export::{InstantiateContext, Model, ModelError, NoLog, Values};
+use seakeeping::rao::RaoTable;
+use seakeeping::synth::generate;
+use seakeeping::SeaState;
 use std::path::Path;
 
 fn res() -> &'static Path {

@@ -12,7 +12,7 @@ fn ctx() -> Ctx {
 }
 
 fn alter_synthesis(
-    f: impl FnOnce(&mut f64, &mut f64, &mut barge_motion::rao::RaoTable),
+    f: impl FnOnce(&mut f64, &mut f64, &mut seakeeping::rao::RaoTable),
 ) -> (fmi2Status, String) {
     let (r, log) = deserialize_altered::<BargeMotion>(&ctx(), |s| {
         let Some(cfg) = s.model.config.as_mut() else {
@@ -59,22 +59,22 @@ fn a_state_with_a_broken_rao_table_is_refused() {
     for (what, f) in [
         (
             "descending",
-            Box::new(|t: &mut barge_motion::rao::RaoTable| t.omega_rad_s.reverse())
+            Box::new(|t: &mut seakeeping::rao::RaoTable| t.omega_rad_s.reverse())
                 as Box<dyn Fn(&mut _)>,
         ),
         (
             "nan amplitude",
-            Box::new(|t: &mut barge_motion::rao::RaoTable| t.heave_amp[0] = f64::NAN),
+            Box::new(|t: &mut seakeeping::rao::RaoTable| t.heave_amp[0] = f64::NAN),
         ),
         (
             "short column",
-            Box::new(|t: &mut barge_motion::rao::RaoTable| {
+            Box::new(|t: &mut seakeeping::rao::RaoTable| {
                 t.pitch_phase.pop();
             }),
         ),
         (
             "huge omega",
-            Box::new(|t: &mut barge_motion::rao::RaoTable| {
+            Box::new(|t: &mut seakeeping::rao::RaoTable| {
                 let n = t.omega_rad_s.len();
                 t.omega_rad_s[n - 1] = 1e200;
             }),

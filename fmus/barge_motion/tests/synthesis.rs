@@ -1,9 +1,9 @@
 //! Synthesised records against independent references: the response-spectrum integral,
 //! an independent numpy synthesis, reproducibility by seed.
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::{Jonswap, SeaState, FIG4_PRESETS};
-use barge_motion::synth::{generate, generate_preset};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::{Jonswap, SeaState, FIG4_PRESETS};
+use seakeeping::synth::{generate, generate_preset};
 
 fn std(x: &[f64]) -> f64 {
     let m = x.iter().sum::<f64>() / x.len() as f64;

@@ -2,8 +2,8 @@
 //! are refused before they are opened (nothing blocks or grows), and a file that is not a
 //! table is refused without its first line being echoed into the message.
 
-use barge_motion::rao::RaoTable;
 use barge_motion::replay::ReplaySeries;
+use seakeeping::rao::RaoTable;
 use std::time::{Duration, Instant};
 
 #[test]

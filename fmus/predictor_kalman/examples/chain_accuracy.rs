@@ -10,13 +10,13 @@
 //! nRMSE = RMSE / STD of the clean signal, heave and pitch. The predictors run through their
 //! FMU code (`PredictorFmu::sample`), one instance per horizon.
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::SeaState;
-use barge_motion::synth::generate;
 use predictor_common::testing::{chain_settings, instantiate};
 use predictor_common::{vr, InputChain, Persistence, Predictor};
 use predictor_kalman::Kalman;
 use predictor_wiener::{chain::apply_chain, Wiener};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
+use seakeeping::synth::generate;
 use std::time::Instant;
 
 const DT: f64 = 0.1;

@@ -7,13 +7,13 @@
 
 pub mod model;
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::SeaState;
 use fmi2_export::{InstantiateContext, ModelError};
 use model::{discretise, fit_resonators, Filter, Resonators};
 use predictor_common::shaping::Notch;
 use predictor_common::{Config, InputChain, ParamSpec, Predictor, PredictorFmu};
 use predictor_wiener::{estimate::estimate_spectrum, ResponseSpectrum};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
 use serde::{Deserialize, Serialize};
 
 /// Default number of resonators.

@@ -2,14 +2,14 @@
 //! predictor beats persistence by far and comes close to the noise-aware optimum's theoretical
 //! error (the 30 s finite-window linear predictor for the same chain, `predictor_wiener`).
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::SeaState;
-use barge_motion::synth::generate;
 use predictor_common::testing::{chain_settings, instantiate};
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_kalman::Kalman;
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
+use seakeeping::synth::generate;
 
 fn rmse<P: Predictor>(
     chain: &InputChain,

@@ -5,7 +5,7 @@
 //! plus a small head that emits the whole 5 s trajectory (m = 50 points at 0.1 s), instead of
 //! the windowed network's n = 250 steps from h = c = 0 per prediction. Network, tensors and
 //! file format: [`net`]. Training: `cargo run -p lstm_train --release -- train-stream`
-//! (seq-to-seq on long sequences, truncated BPTT, loss at every step; `fmus/lstm_train/src/stream.rs`).
+//! (seq-to-seq on long sequences, truncated BPTT, loss at every step; `tools/lstm_train/src/stream.rs`).
 //!
 //! The output at `horizon` interpolates linearly between the two trajectory points bracketing
 //! it (point 0 = the current sample). `ready` becomes true after `warmup` samples (metadata of
@@ -251,7 +251,7 @@ mod tests {
             v.set_real(vr::PITCH, x[1]);
             m.do_step(&mut v, t, 0.1, &mut NoLog).unwrap();
         }
-        // postcard: what fmi2-export's fmi2SerializeFMUstate uses.
+        // postcard: what fmi2_export's fmi2SerializeFMUstate uses.
         let bytes = postcard::to_stdvec(&m).unwrap();
         let mut back: LstmStreamFmu = postcard::from_bytes(&bytes).unwrap();
         assert_eq!(back.predictor.state, m.predictor.state);
@@ -272,15 +272,14 @@ mod tests {
     /// LSTM beats persistence by a wide margin at 3 s.
     #[test]
     fn beats_persistence_at_3_s_on_a_held_out_series() {
-        use barge_motion::rao::RaoTable;
-        use barge_motion::sea::SeaState;
+        use seakeeping::rao::RaoTable;
+        use seakeeping::sea::SeaState;
         let sea = SeaState {
             hs_m: 3.0,
             tp_s: 12.0,
             gamma: 3.3,
         };
-        let s =
-            barge_motion::synth::generate(&sea, &RaoTable::embedded_default(), 4242, 400.0, 0.1);
+        let s = seakeeping::synth::generate(&sea, &RaoTable::embedded_default(), 4242, 400.0, 0.1);
         let mut p = LstmStream::new(Arc::new(shipped()));
         let k = 30; // 3 s
         let (mut se, mut sp, mut n) = ([0.0; 2], [0.0; 2], 0usize);

@@ -128,9 +128,9 @@ pub fn estimate_spectrum(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use barge_motion::rao::RaoTable;
-    use barge_motion::sea::SeaState;
-    use barge_motion::synth::generate;
+    use seakeeping::rao::RaoTable;
+    use seakeeping::sea::SeaState;
+    use seakeeping::synth::generate;
 
     /// On noisy, filtered input, the estimate recovers the clean motion's variances and its
     /// heave-pitch covariance within 10 %.

@@ -2,12 +2,12 @@
 //! linear Gaussian sea with a known spectrum (the accuracy ceiling of any linear predictor that
 //! sees the same window).
 //!
-//! Response spectra and cross-spectra from the JONSWAP wave spectrum S(ω) (`barge_motion::sea`)
-//! and the barge RAOs H_a(ω) (`barge_motion::rao`, heave and pitch in the paper's convention):
+//! Response spectra and cross-spectra from the JONSWAP wave spectrum S(ω) (`seakeeping::sea`)
+//! and the barge RAOs H_a(ω) (`seakeeping::rao`, heave and pitch in the paper's convention):
 //!
 //!   C_ab(τ) = E[a(t+τ) b(t)] = ∫₀^ω_max S(ω) Re(H_a(ω) H_b*(ω) e^{−iωτ}) dω,
 //!
-//! (the synthesis convention of `barge_motion::synth`, z = Re Σ H A e^{−iωt}), trapezoid rule on
+//! (the synthesis convention of `seakeeping::synth`, z = Re Σ H A e^{−iωt}), trapezoid rule on
 //! 0.0005 rad/s up to the end of the RAO table (1.571 rad/s; above it the RAOs are 0).
 //!
 //! Heave and pitch are predicted **jointly**: the regressor is the window of both channels,
@@ -41,12 +41,12 @@
 //! (`predictor_common::shaping`), for the salvage loop (`fmus/PREDICTORS.md`).
 #![deny(unsafe_code)]
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::{Jonswap, SeaState};
 use fmi2_export::{InstantiateContext, ModelError};
 use nalgebra::{DMatrix, DVector};
 use predictor_common::shaping::Notch;
 use predictor_common::{Config, InputChain, ParamSpec, Predictor, PredictorFmu};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::{Jonswap, SeaState};
 
 pub mod chain;
 pub mod estimate;
@@ -519,8 +519,8 @@ fmi2_export::conformance_tests!(WienerFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use barge_motion::synth::generate;
     use predictor_common::vr;
+    use seakeeping::synth::generate;
 
     #[test]
     fn satisfies_the_predictor_contract() {

@@ -2,13 +2,13 @@
 //! its empirical error matches its theoretical error (so the covariances of the chain are
 //! right), it beats persistence, and the clean-input weights it replaces do far worse.
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::SeaState;
-use barge_motion::synth::generate;
 use predictor_common::testing::{chain_settings, instantiate};
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
+use seakeeping::synth::generate;
 
 fn rmse<P: Predictor>(
     chain: &InputChain,

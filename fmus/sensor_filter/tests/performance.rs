@@ -4,10 +4,10 @@
 //! Run with `--nocapture` to see the table that README.md quotes.
 
 use barge_motion::interp::Periodic;
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::fig4_preset;
-use barge_motion::synth::generate_preset;
 use fmi2_export::{InstantiateContext, Model, NoLog, Values};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::fig4_preset;
+use seakeeping::synth::generate_preset;
 use sensor_filter::fmu::vr;
 use sensor_filter::lowpass::phase_delay;
 use sensor_filter::SensorFilter;

@@ -1,6 +1,6 @@
 //! Sea sets and input chains of the chain-aware predictors.
 //!
-//! The barge synthesis (`barge_motion::synth`) gives unlimited records, so training, validation
+//! The barge synthesis (`seakeeping::synth`) gives unlimited records, so training, validation
 //! and evaluation use disjoint sea states *and* disjoint seeds:
 //!
 //! * **training** ([`training_seas`]): JONSWAP (γ 3.3) at Tp 8, 9, …, 16 s × Hs 1, 2, …, 5 m
@@ -20,8 +20,8 @@
 //! shared between the three sets.
 
 use crate::data::DT_S;
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::{SeaState, FIG4_GAMMA};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::{SeaState, FIG4_GAMMA};
 use sensor_filter::sensor::{Sensor, SensorParams};
 
 /// One synthesised sea: state, seed and the noise seed of its noisy inputs.
@@ -29,7 +29,7 @@ use sensor_filter::sensor::{Sensor, SensorParams};
 pub struct SeaSpec {
     pub label: String,
     pub sea: SeaState,
-    /// Phase seed of `barge_motion::synth::generate`.
+    /// Phase seed of `seakeeping::synth::generate`.
     pub seed: u64,
     /// Noise seed of the noisy chains on this sea.
     pub noise_seed: u64,
@@ -53,7 +53,7 @@ impl SeaSpec {
 
     /// The clean record `[heave_m, pitch_rad]` per 0.1 s sample.
     pub fn clean(&self) -> Vec<[f64; 2]> {
-        let s = barge_motion::synth::generate(
+        let s = seakeeping::synth::generate(
             &self.sea,
             &RaoTable::embedded_default(),
             self.seed,
@@ -100,7 +100,7 @@ pub fn validation_sea() -> SeaSpec {
 
 /// The evaluation seas: the Fig. 4 test sea, then the two unseen states.
 pub fn evaluation_seas() -> Vec<SeaSpec> {
-    let p = barge_motion::sea::fig4_preset(5).expect("Fig. 4 has preset 5");
+    let p = seakeeping::sea::fig4_preset(5).expect("Fig. 4 has preset 5");
     let mut test = SeaSpec::new(p.sea.hs_m, p.sea.tp_s, p.seed, 2000, "test (Fig. 4 #5)");
     test.sea = p.sea;
     vec![

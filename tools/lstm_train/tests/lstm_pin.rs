@@ -14,7 +14,7 @@ use predictor_lstm::{Lstm, LstmNet, WEIGHTS_FILE};
 use std::path::PathBuf;
 
 fn resources() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../predictor_lstm/resources")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fmus/predictor_lstm/resources")
 }
 
 fn weights() -> (LstmNet, Vec<u8>) {

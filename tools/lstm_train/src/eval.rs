@@ -31,11 +31,11 @@
 
 use crate::data::{self, DT_S};
 use anyhow::{Context, Result};
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::SeaState;
 use predictor_lstm::LstmNet;
 use predictor_lstm_stream::{LstmStream, StreamNet};
 use predictor_wiener::{wiener_weights, ResponseSpectrum, WienerWeights};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -261,7 +261,7 @@ pub fn test_sea() -> SeaState {
     SeaState {
         hs_m: 3.0,
         tp_s: 12.0,
-        gamma: barge_motion::sea::FIG4_GAMMA,
+        gamma: seakeeping::sea::FIG4_GAMMA,
     }
 }
 

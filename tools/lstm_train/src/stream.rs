@@ -311,15 +311,15 @@ pub struct EpochLog {
 
 /// A held-out validation record: Hs 3 m, Tp 12 s, γ 3.3, seed 1001 (no Fig. 4 record uses it),
 /// 600 s at 0.1 s. Used for monitoring only, never for selection.
-pub fn validation_series() -> barge_motion::synth::BargeSeries {
-    let sea = barge_motion::sea::SeaState {
+pub fn validation_series() -> seakeeping::synth::BargeSeries {
+    let sea = seakeeping::sea::SeaState {
         hs_m: 3.0,
         tp_s: 12.0,
         gamma: 3.3,
     };
-    barge_motion::synth::generate(
+    seakeeping::synth::generate(
         &sea,
-        &barge_motion::rao::RaoTable::embedded_default(),
+        &seakeeping::rao::RaoTable::embedded_default(),
         1001,
         600.0,
         DT_S,
@@ -397,9 +397,9 @@ pub fn train_on(
     };
     let training = format!(
         "{} (barge_motion synth, 2000 s at 0.1 s, pooled-std normalised); streams {}x{} samples, TBPTT {}, epochs {}, Adam lr {} x{} every {} epochs, seed {}{}",
-        barge_motion::sea::FIG4_PRESETS
+        seakeeping::sea::FIG4_PRESETS
             .iter()
-            .filter(|p| p.role == barge_motion::sea::Role::Train)
+            .filter(|p| p.role == seakeeping::sea::Role::Train)
             .map(|p| format!("Fig.4 #{} Hs {} m Tp {} s seed {}", p.index, p.sea.hs_m, p.sea.tp_s, p.seed))
             .collect::<Vec<_>>()
             .join("; "),
@@ -480,7 +480,7 @@ mod tests {
 
     fn shipped() -> StreamNet {
         let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../predictor_lstm_stream/resources")
+            .join("../../fmus/predictor_lstm_stream/resources")
             .join(predictor_lstm_stream::WEIGHTS_FILE);
         StreamNet::from_file(&p).expect("shipped streaming weights")
     }

@@ -1,9 +1,9 @@
 //! Training and test records: the Fig. 4 sea states synthesised by `barge_motion` (2000 s at
 //! 0.1 s, the paper's Sect. 2.3), eight for training and Hs 3 m / Tp 12 s for testing.
 
-use barge_motion::rao::RaoTable;
-use barge_motion::sea::{Role, FIG4_PRESETS};
-use barge_motion::synth::{generate_preset, BargeSeries};
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::{Role, FIG4_PRESETS};
+use seakeeping::synth::{generate_preset, BargeSeries};
 
 /// Sample period of all records [s].
 pub const DT_S: f64 = 0.1;

@@ -291,7 +291,58 @@ impl RaoTable {
 }
 
 /// The compiled-in default table.
-pub const EMBEDDED_CSV: &str = include_str!("../resources/barge_rao.csv");
+pub const EMBEDDED_CSV: &str = include_str!("../../fmus/barge_motion/resources/barge_rao.csv");
+
+impl RaoTable {
+    /// The invariants [`RaoTable::from_csv_str`] establishes: at least two rows, equal
+    /// column lengths, ω finite, strictly ascending in (0, MAX_OMEGA_RAD_S], amplitudes in
+    /// [0, MAX_AMPLITUDE], phases unwrapped (steps within ±π) and bounded.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.omega_rad_s.len();
+        if n < 2 {
+            return Err(format!("RAO table: need at least 2 rows, found {n}"));
+        }
+        for (name, len) in [
+            ("heave_amp", self.heave_amp.len()),
+            ("heave_phase", self.heave_phase.len()),
+            ("pitch_amp", self.pitch_amp.len()),
+            ("pitch_phase", self.pitch_phase.len()),
+        ] {
+            if len != n {
+                return Err(format!("RAO table: {name} has {len} rows, omega has {n}"));
+            }
+        }
+        let mut prev = 0.0;
+        for &w in &self.omega_rad_s {
+            if !(w > prev && w <= MAX_OMEGA_RAD_S) {
+                return Err(format!(
+                    "RAO table: omega {w} rad/s: expected strictly ascending in (0, {MAX_OMEGA_RAD_S:e}]"
+                ));
+            }
+            prev = w;
+        }
+        for a in self.heave_amp.iter().chain(&self.pitch_amp) {
+            if !(0.0..=MAX_AMPLITUDE).contains(a) {
+                return Err(format!(
+                    "RAO table: amplitude {a}: expected 0 ..= {MAX_AMPLITUDE:e}"
+                ));
+            }
+        }
+        // Unwrapping adds at most π per row to the first (bounded) phase.
+        let bound = MAX_ABS_PHASE_RAD + std::f64::consts::PI * n as f64;
+        for p in [&self.heave_phase, &self.pitch_phase] {
+            if p.iter().any(|x| !(x.abs() <= bound)) {
+                return Err(format!("RAO table: a phase beyond ±{bound} rad"));
+            }
+            if p.windows(2)
+                .any(|w| !((w[1] - w[0]).abs() <= std::f64::consts::PI * (1.0 + 1e-12)))
+            {
+                return Err("RAO table: phases not unwrapped (a step beyond ±π)".into());
+            }
+        }
+        Ok(())
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -23,9 +23,9 @@ use crate::data::DT_S;
 use crate::eval::TrajectoryPredictor;
 use crate::seas::{Chain, SeaSpec};
 use anyhow::{Context, Result};
-use barge_motion::rao::RaoTable;
 use nalgebra::{DMatrix, DVector};
 use predictor_wiener::ResponseSpectrum;
+use seakeeping::rao::RaoTable;
 
 /// Window of the ceiling [samples] (30 s).
 pub const CEILING_WINDOW: usize = 300;
