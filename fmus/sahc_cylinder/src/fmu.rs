@@ -5,55 +5,161 @@ use crate::controller::{pid_sample, PidParams, PidState};
 use crate::physics::{self, Mode, Params, State};
 use crate::stepper::Grid;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};
 
-/// Real value references.
-pub mod vr {
-    pub const HEAVE_REF: u32 = 0;
-    pub const PITCH_REF: u32 = 1;
-    pub const TENSION: u32 = 2;
-    pub const X_POSITION: u32 = 3;
-    pub const AREA_PASSIVE: u32 = 4;
-    pub const AREA_ACTIVE: u32 = 5;
-    pub const GAS_VOLUME: u32 = 6;
-    pub const GAS_EXPONENT: u32 = 7;
-    pub const SUPPLY_PRESSURE: u32 = 8;
-    pub const CD: u32 = 9;
-    pub const THROTTLE_GRADIENT: u32 = 10;
-    pub const OIL_DENSITY: u32 = 11;
-    pub const BULK_MODULUS: u32 = 12;
-    pub const PISTON_MASS: u32 = 13;
-    pub const DAMPING: u32 = 14;
-    pub const STATIC_LOAD: u32 = 15;
-    pub const CHAMBER_VOLUME: u32 = 16;
-    pub const STROKE: u32 = 17;
-    pub const VALVE_LIMIT: u32 = 18;
-    pub const KP: u32 = 19;
-    pub const KI: u32 = 20;
-    pub const KD: u32 = 21;
-    pub const CONTROLLER_PERIOD: u32 = 22;
-    pub const DP_LAMINAR: u32 = 23;
-    pub const P_MIN: u32 = 24;
-    pub const INTERNAL_STEP: u32 = 25;
-    pub const END_STOP_STIFFNESS: u32 = 26;
-    pub const END_STOP_DAMPING: u32 = 27;
-    pub const X_C: u32 = 28;
-    pub const V_C: u32 = 29;
-    pub const X_REF: u32 = 30;
-    pub const P1: u32 = 31;
-    pub const P2: u32 = 32;
-    pub const P_ACC: u32 = 33;
-    pub const X_V: u32 = 34;
-    pub const POWER: u32 = 35;
-    pub const FORCE_ACTIVE: u32 = 36;
-    pub const P0: u32 = 37;
+/// What `exit_initialization` reads from the parameters: the plant, the controller, the
+/// lifter position and the sub-step, plus the mode as the integer it is declared as.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    pub params: Params,
+    pub pid: PidParams,
+    pub x_position_m: f64,
+    pub internal_step_s: f64,
+    pub mode: i32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            params: Params::table3(),
+            pid: PidParams::default(),
+            x_position_m: 0.0,
+            internal_step_s: DEFAULT_INTERNAL_STEP_S,
+            mode: 2,
+        }
+    }
+}
+
+/// Default RK4 sub-step [s].
+pub const DEFAULT_INTERNAL_STEP_S: f64 = 2e-3;
+
+fmi2_export::variables! {
+    pub fn table() -> [Settings] { let d = Params::table3(); let c = PidParams::default(); };
+    Real HEAVE_REF: Input Continuous "heave_ref" .unit("m").start(0.0)
+        .describe("Barge heave the compensation acts on (measured, filtered or predicted)");
+    Real PITCH_REF: Input Continuous "pitch_ref" .unit("rad").display_unit("deg").start(0.0)
+        .describe("Barge pitch the compensation acts on, paper convention (+x end up)");
+    Real TENSION: Input Continuous "tension" .unit("N").display_unit("kN").start(d.static_load_n)
+        .describe("Total top tension of this lifter's sling (static preload included)");
+    Real X_POSITION: Parameter Fixed "x_position" .unit("m").start(0.0)
+        .bind_f64(|s| &mut s.x_position_m)
+        .describe("Lifter x along the barge (paper lifters at -40..40 m)");
+    Real AREA_PASSIVE: Parameter Fixed "area_passive" .unit("m2").start(d.area_passive_m2).above(0.0)
+        .bind_f64(|s| &mut s.params.area_passive_m2)
+        .describe("A_p, passive chamber area of one of the two cylinders (Table 3)");
+    Real AREA_ACTIVE: Parameter Fixed "area_active" .unit("m2").start(d.area_active_m2).above(0.0)
+        .bind_f64(|s| &mut s.params.area_active_m2)
+        .describe("A_a, area of each active chamber of one cylinder (Table 3)");
+    Real GAS_VOLUME: Parameter Fixed "gas_volume" .unit("m3").start(d.gas_volume_m3).above(0.0)
+        .bind_f64(|s| &mut s.params.gas_volume_m3)
+        .describe("V0, accumulator gas volume (Table 3, 1500 L)");
+    Real GAS_EXPONENT: Parameter Fixed "gas_exponent" .start(d.gas_exponent).above(0.0)
+        .bind_f64(|s| &mut s.params.gas_exponent)
+        .describe("n, adiabatic index (Table 3)");
+    Real SUPPLY_PRESSURE: Parameter Fixed "supply_pressure" .unit("Pa").display_unit("MPa")
+        .start(d.supply_pressure_pa).above(0.0)
+        .bind_f64(|s| &mut s.params.supply_pressure_pa)
+        .describe("P_s, supply pressure (Table 3); tank at 0");
+    Real CD: Parameter Fixed "cd" .start(d.cd).above(0.0)
+        .bind_f64(|s| &mut s.params.cd)
+        .describe("C_d, orifice flow coefficient (Table 3)");
+    Real THROTTLE_GRADIENT: Parameter Fixed "throttle_gradient" .unit("m")
+        .start(d.throttle_gradient_m).above(0.0)
+        .bind_f64(|s| &mut s.params.throttle_gradient_m)
+        .describe("omega, throttle area gradient (Table 3)");
+    Real OIL_DENSITY: Parameter Fixed "oil_density" .unit("kg/m3").start(d.oil_density_kg_m3)
+        .above(0.0)
+        .bind_f64(|s| &mut s.params.oil_density_kg_m3)
+        .describe("rho_oil (Table 3)");
+    Real BULK_MODULUS: Parameter Fixed "bulk_modulus" .unit("Pa").start(d.bulk_modulus_pa)
+        .above(0.0)
+        .bind_f64(|s| &mut s.params.bulk_modulus_pa)
+        .describe("beta_e, oil bulk modulus (Table 3)");
+    Real PISTON_MASS: Parameter Fixed "piston_mass" .unit("kg").start(d.piston_mass_kg).above(0.0)
+        .bind_f64(|s| &mut s.params.piston_mass_kg)
+        .describe("m_c, piston and attachments (Table 3)");
+    Real DAMPING: Parameter Fixed "damping" .unit("N.s/m").start(d.damping_n_s_m).min(0.0)
+        .bind_f64(|s| &mut s.params.damping_n_s_m)
+        .describe("b_c, compensator damping (Table 3)");
+    Real STATIC_LOAD: Parameter Fixed "static_load" .unit("N").display_unit("kN")
+        .start(d.static_load_n).above(0.0)
+        .bind_f64(|s| &mut s.params.static_load_n)
+        .describe("F_top,0, static top load 572 t*g; P0 = F/(2 A_p) (Eq. 16 corrected)");
+    Real CHAMBER_VOLUME: Parameter Fixed "chamber_volume" .unit("m3").start(d.chamber_volume_m3)
+        .above(0.0)
+        .bind_f64(|s| &mut s.params.chamber_volume_m3)
+        .describe("V10 = V20, initial oil volume per active chamber (not in the paper: A_a x 2.5 m + 10 %)");
+    Real STROKE: Parameter Fixed "stroke" .unit("m").start(d.stroke_m).above(0.0)
+        .bind_f64(|s| &mut s.params.stroke_m)
+        .describe("End stops at x_c = +-stroke (not in the paper)");
+    Real VALVE_LIMIT: Parameter Fixed "valve_limit" .unit("m").start(d.valve_limit_m).above(0.0)
+        .bind_f64(|s| &mut s.params.valve_limit_m)
+        .describe("|x_v| limit (not in the paper: sized for the peak lifter speed)");
+    Real KP: Parameter Fixed "kp" .start(c.kp)
+        .bind_f64(|s| &mut s.pid.kp)
+        .describe("PID proportional gain [m of spool per m of error]");
+    Real KI: Parameter Fixed "ki" .unit("1/s").start(c.ki)
+        .bind_f64(|s| &mut s.pid.ki)
+        .describe("PID integral gain [m/(m.s)]");
+    Real KD: Parameter Fixed "kd" .unit("s").start(c.kd)
+        .bind_f64(|s| &mut s.pid.kd)
+        .describe("PID derivative gain [m.s/m]");
+    Real CONTROLLER_PERIOD: Parameter Fixed "controller_period" .unit("s").start(c.period_s)
+        .above(0.0)
+        .bind_f64(|s| &mut s.pid.period_s)
+        .describe("PID sample period (integer multiple of internal_step)");
+    Real DP_LAMINAR: Parameter Fixed "dp_laminar" .unit("Pa").display_unit("MPa")
+        .start(d.dp_laminar_pa).above(0.0)
+        .bind_f64(|s| &mut s.params.dp_laminar_pa)
+        .describe("Laminar (regularised) zone of the orifice square root");
+    Real P_MIN: Parameter Fixed "p_min" .unit("Pa").display_unit("MPa").start(d.p_min_pa)
+        .above(0.0)
+        .bind_f64(|s| &mut s.params.p_min_pa)
+        .describe("Lower clamp of the active chamber pressures (cavitation)");
+    Real INTERNAL_STEP: Parameter Fixed "internal_step" .unit("s").start(DEFAULT_INTERNAL_STEP_S)
+        .above(0.0).max(DEFAULT_INTERNAL_STEP_S)
+        .bind_f64(|s| &mut s.internal_step_s)
+        .describe("Fixed RK4 sub-step on the grid t0 + n*dt (<= 2 ms)");
+    Real END_STOP_STIFFNESS: Parameter Fixed "end_stop_stiffness" .unit("N/m")
+        .start(d.end_stop_stiffness_n_m).above(0.0)
+        .bind_f64(|s| &mut s.params.end_stop_stiffness_n_m)
+        .describe("Stiffness of the one-sided stroke end stops");
+    Real END_STOP_DAMPING: Parameter Fixed "end_stop_damping" .unit("N.s/m")
+        .start(d.end_stop_damping_n_s_m).min(0.0)
+        .bind_f64(|s| &mut s.params.end_stop_damping_n_s_m)
+        .describe("Damping of the stroke end stops");
     /// Integer `mode`.
-    pub const MODE: u32 = 0;
+    Integer MODE: Parameter Fixed "mode" .start(2).range(0.0, 2.0)
+        .bind_i32(|s| &mut s.mode)
+        .describe("0 = none (locked, x_c = 0), 1 = PHC passive only, 2 = SAHC active");
+    Real X_C: Output Continuous "x_c" .unit("m").depends_on(&[])
+        .describe("Piston displacement, extension positive");
+    Real V_C: Output Continuous "v_c" .unit("m/s").depends_on(&[])
+        .describe("Piston velocity");
+    Real X_REF: Output Continuous "x_ref" .unit("m").depends_on(&["heave_ref", "pitch_ref"])
+        .describe("Compensation reference -(z_b + x sin(theta)) (Eqs. 2-5)");
+    Real P1: Output Continuous "p1" .unit("Pa").display_unit("MPa").depends_on(&[])
+        .describe("Inlet (extension side) active chamber pressure");
+    Real P2: Output Continuous "p2" .unit("Pa").display_unit("MPa").depends_on(&[])
+        .describe("Outlet active chamber pressure");
+    Real P_ACC: Output Continuous "p_acc" .unit("Pa").display_unit("MPa").depends_on(&[])
+        .describe("Passive chamber / accumulator pressure, Eq. 15");
+    Real X_V: Output Continuous "x_v" .unit("m").depends_on(&[])
+        .describe("Held valve opening (PID output after clamp)");
+    Real POWER: Output Continuous "power" .unit("W").depends_on(&[])
+        .describe("Hydraulic power drawn from the supply, P_s*q_supply");
+    Real FORCE_ACTIVE: Output Continuous "force_active" .unit("N").display_unit("kN")
+        .depends_on(&[])
+        .describe("Active force 2 A_a (P1 - P2)");
+    Real P0: CalculatedParameter Fixed "p0" .unit("Pa").display_unit("MPa")
+        .describe("Accumulator pre-charge P0 = static_load / (2 area_passive)");
     /// Boolean `stroke_saturated`.
-    pub const STROKE_SATURATED: u32 = 0;
+    Boolean STROKE_SATURATED: Output Discrete "stroke_saturated" .depends_on(&[])
+        .describe("Piston beyond +-stroke (on the end stop) during the last step");
     /// Boolean `valve_saturated`.
-    pub const VALVE_SATURATED: u32 = 1;
+    Boolean VALVE_SATURATED: Output Discrete "valve_saturated" .depends_on(&[])
+        .describe("PID output clamped at +-valve_limit during the last step");
 }
 
 /// One SAHC instance (one lifter).
@@ -165,72 +271,24 @@ impl SahcCylinder {
     }
 
     fn read_params(values: &Values) -> Result<(Params, PidParams, f64, f64), ModelError> {
-        let mode_i = values.integer(vr::MODE);
-        let mode = Mode::from_int(mode_i).ok_or_else(|| {
+        let mut st = Settings::default();
+        fmi2_export::table::read(table(), values, &mut st)?;
+        st.params.mode = Mode::from_int(st.mode).ok_or_else(|| {
             ModelError::Error(format!(
-                "mode: expected 0 (locked), 1 (PHC) or 2 (SAHC), found {mode_i}"
+                "mode: expected 0 (locked), 1 (PHC) or 2 (SAHC), found {}",
+                st.mode
             ))
         })?;
-        let p = Params {
-            mode,
-            area_passive_m2: values.real(vr::AREA_PASSIVE),
-            area_active_m2: values.real(vr::AREA_ACTIVE),
-            gas_volume_m3: values.real(vr::GAS_VOLUME),
-            gas_exponent: values.real(vr::GAS_EXPONENT),
-            supply_pressure_pa: values.real(vr::SUPPLY_PRESSURE),
-            cd: values.real(vr::CD),
-            throttle_gradient_m: values.real(vr::THROTTLE_GRADIENT),
-            oil_density_kg_m3: values.real(vr::OIL_DENSITY),
-            bulk_modulus_pa: values.real(vr::BULK_MODULUS),
-            piston_mass_kg: values.real(vr::PISTON_MASS),
-            damping_n_s_m: values.real(vr::DAMPING),
-            static_load_n: values.real(vr::STATIC_LOAD),
-            chamber_volume_m3: values.real(vr::CHAMBER_VOLUME),
-            stroke_m: values.real(vr::STROKE),
-            valve_limit_m: values.real(vr::VALVE_LIMIT),
-            dp_laminar_pa: values.real(vr::DP_LAMINAR),
-            p_min_pa: values.real(vr::P_MIN),
-            end_stop_stiffness_n_m: values.real(vr::END_STOP_STIFFNESS),
-            end_stop_damping_n_s_m: values.real(vr::END_STOP_DAMPING),
-        };
-        p.validate().map_err(ModelError::Error)?;
-        let pid = PidParams {
-            kp: values.real(vr::KP),
-            ki: values.real(vr::KI),
-            kd: values.real(vr::KD),
-            period_s: values.real(vr::CONTROLLER_PERIOD),
-            limit_m: p.valve_limit_m,
-        };
-        for (n, v) in [("kp", pid.kp), ("ki", pid.ki), ("kd", pid.kd)] {
-            if !v.is_finite() {
-                return Err(ModelError::Error(format!(
-                    "{n}: expected a finite gain, found {v}"
-                )));
-            }
-        }
-        let x = values.real(vr::X_POSITION);
-        if !x.is_finite() {
+        st.params.validate().map_err(ModelError::Error)?;
+        st.pid.limit_m = st.params.valve_limit_m;
+        let (period, dt) = (st.pid.period_s, st.internal_step_s);
+        let ratio = period / dt;
+        if !(ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() < 1e-6) {
             return Err(ModelError::Error(format!(
-                "x_position: expected a finite value in m, found {x}"
+                "controller_period: expected a positive integer multiple of internal_step = {dt} s, found {period}"
             )));
         }
-        let dt = values.real(vr::INTERNAL_STEP);
-        if !(dt.is_finite() && dt > 0.0 && dt <= 2e-3) {
-            return Err(ModelError::Error(format!(
-                "internal_step: expected 0 < internal_step <= 0.002 s (explicit RK4 on the 271 rad/s oil column), found {dt}"
-            )));
-        }
-        let ratio = pid.period_s / dt;
-        if !(pid.period_s.is_finite()
-            && ratio >= 1.0 - 1e-9
-            && (ratio - ratio.round()).abs() < 1e-6)
-        {
-            return Err(ModelError::Error(format!(
-                "controller_period: expected a positive integer multiple of internal_step = {dt} s, found {}",
-                pid.period_s
-            )));
-        }
-        Ok((p, pid, x, dt))
+        Ok((st.params, st.pid, st.x_position_m, dt))
     }
 
     fn write_outputs(&self, values: &mut Values) {
@@ -265,313 +323,15 @@ impl SahcCylinder {
     }
 }
 
-const OUT_NO_FEEDTHROUGH: &[&str] = &[];
-
 impl Model for SahcCylinder {
     fn description() -> ModelDescription {
-        use Causality::{Input, Output, Parameter};
-        use Variability::{Continuous, Discrete, Fixed};
-        let d = Params::table3();
-        let c = PidParams::default();
         let mut b = Builder::new(
             "sahc_cylinder",
             "Semi-active heave compensator of one lifter (Zhang et al. 2023, Eqs. 2-5, 15-19): gas spring, 4-way valve, PID position loop",
         );
         b.log_category("logPhysics", "Stroke end and valve saturation onsets");
         b.default_experiment(0.0, 200.0, 1e-3);
-        b.real(vr::HEAVE_REF, "heave_ref", Input, Continuous)
-            .unit("m")
-            .start(0.0)
-            .describe("Barge heave the compensation acts on (measured, filtered or predicted)");
-        b.real(vr::PITCH_REF, "pitch_ref", Input, Continuous)
-            .unit("rad")
-            .display_unit("deg")
-            .start(0.0)
-            .describe("Barge pitch the compensation acts on, paper convention (+x end up)");
-        b.real(vr::TENSION, "tension", Input, Continuous)
-            .unit("N")
-            .display_unit("kN")
-            .start(d.static_load_n)
-            .describe("Total top tension of this lifter's sling (static preload included)");
-        let params: [(u32, &str, Option<&str>, f64, &str); 25] = [
-            (
-                vr::X_POSITION,
-                "x_position",
-                Some("m"),
-                0.0,
-                "Lifter x along the barge (paper lifters at -40..40 m)",
-            ),
-            (
-                vr::AREA_PASSIVE,
-                "area_passive",
-                Some("m2"),
-                d.area_passive_m2,
-                "A_p, passive chamber area of one of the two cylinders (Table 3)",
-            ),
-            (
-                vr::AREA_ACTIVE,
-                "area_active",
-                Some("m2"),
-                d.area_active_m2,
-                "A_a, area of each active chamber of one cylinder (Table 3)",
-            ),
-            (
-                vr::GAS_VOLUME,
-                "gas_volume",
-                Some("m3"),
-                d.gas_volume_m3,
-                "V0, accumulator gas volume (Table 3, 1500 L)",
-            ),
-            (
-                vr::GAS_EXPONENT,
-                "gas_exponent",
-                None,
-                d.gas_exponent,
-                "n, adiabatic index (Table 3)",
-            ),
-            (
-                vr::SUPPLY_PRESSURE,
-                "supply_pressure",
-                Some("Pa"),
-                d.supply_pressure_pa,
-                "P_s, supply pressure (Table 3); tank at 0",
-            ),
-            (
-                vr::CD,
-                "cd",
-                None,
-                d.cd,
-                "C_d, orifice flow coefficient (Table 3)",
-            ),
-            (
-                vr::THROTTLE_GRADIENT,
-                "throttle_gradient",
-                Some("m"),
-                d.throttle_gradient_m,
-                "omega, throttle area gradient (Table 3)",
-            ),
-            (
-                vr::OIL_DENSITY,
-                "oil_density",
-                Some("kg/m3"),
-                d.oil_density_kg_m3,
-                "rho_oil (Table 3)",
-            ),
-            (
-                vr::BULK_MODULUS,
-                "bulk_modulus",
-                Some("Pa"),
-                d.bulk_modulus_pa,
-                "beta_e, oil bulk modulus (Table 3)",
-            ),
-            (
-                vr::PISTON_MASS,
-                "piston_mass",
-                Some("kg"),
-                d.piston_mass_kg,
-                "m_c, piston and attachments (Table 3)",
-            ),
-            (
-                vr::DAMPING,
-                "damping",
-                Some("N.s/m"),
-                d.damping_n_s_m,
-                "b_c, compensator damping (Table 3)",
-            ),
-            (
-                vr::STATIC_LOAD,
-                "static_load",
-                Some("N"),
-                d.static_load_n,
-                "F_top,0, static top load 572 t*g; P0 = F/(2 A_p) (Eq. 16 corrected)",
-            ),
-            (
-                vr::CHAMBER_VOLUME,
-                "chamber_volume",
-                Some("m3"),
-                d.chamber_volume_m3,
-                "V10 = V20, initial oil volume per active chamber (not in the paper: A_a x 2.5 m + 10 %)",
-            ),
-            (
-                vr::STROKE,
-                "stroke",
-                Some("m"),
-                d.stroke_m,
-                "End stops at x_c = +-stroke (not in the paper)",
-            ),
-            (
-                vr::VALVE_LIMIT,
-                "valve_limit",
-                Some("m"),
-                d.valve_limit_m,
-                "|x_v| limit (not in the paper: sized for the peak lifter speed)",
-            ),
-            (
-                vr::KP,
-                "kp",
-                None,
-                c.kp,
-                "PID proportional gain [m of spool per m of error]",
-            ),
-            (
-                vr::KI,
-                "ki",
-                Some("1/s"),
-                c.ki,
-                "PID integral gain [m/(m.s)]",
-            ),
-            (vr::KD, "kd", Some("s"), c.kd, "PID derivative gain [m.s/m]"),
-            (
-                vr::CONTROLLER_PERIOD,
-                "controller_period",
-                Some("s"),
-                c.period_s,
-                "PID sample period (integer multiple of internal_step)",
-            ),
-            (
-                vr::DP_LAMINAR,
-                "dp_laminar",
-                Some("Pa"),
-                d.dp_laminar_pa,
-                "Laminar (regularised) zone of the orifice square root",
-            ),
-            (
-                vr::P_MIN,
-                "p_min",
-                Some("Pa"),
-                d.p_min_pa,
-                "Lower clamp of the active chamber pressures (cavitation)",
-            ),
-            (
-                vr::INTERNAL_STEP,
-                "internal_step",
-                Some("s"),
-                2e-3,
-                "Fixed RK4 sub-step on the grid t0 + n*dt (<= 2 ms)",
-            ),
-            (
-                vr::END_STOP_STIFFNESS,
-                "end_stop_stiffness",
-                Some("N/m"),
-                d.end_stop_stiffness_n_m,
-                "Stiffness of the one-sided stroke end stops",
-            ),
-            (
-                vr::END_STOP_DAMPING,
-                "end_stop_damping",
-                Some("N.s/m"),
-                d.end_stop_damping_n_s_m,
-                "Damping of the stroke end stops",
-            ),
-        ];
-        for (r, name, unit, start, desc) in params {
-            let v = b
-                .real(r, name, Parameter, Fixed)
-                .start(start)
-                .describe(desc);
-            let v = match unit {
-                Some(u) => v.unit(u),
-                None => v,
-            };
-            match name {
-                "supply_pressure" | "dp_laminar" | "p_min" => {
-                    v.display_unit("MPa");
-                }
-                "static_load" => {
-                    v.display_unit("kN");
-                }
-                _ => {}
-            }
-        }
-        b.integer(vr::MODE, "mode", Parameter, Fixed)
-            .start_int(2)
-            .min(0.0)
-            .max(2.0)
-            .describe("0 = none (locked, x_c = 0), 1 = PHC passive only, 2 = SAHC active");
-        let outs: [(u32, &str, &str, Option<&str>, &str); 9] = [
-            (
-                vr::X_C,
-                "x_c",
-                "m",
-                None,
-                "Piston displacement, extension positive",
-            ),
-            (vr::V_C, "v_c", "m/s", None, "Piston velocity"),
-            (
-                vr::X_REF,
-                "x_ref",
-                "m",
-                None,
-                "Compensation reference -(z_b + x sin(theta)) (Eqs. 2-5)",
-            ),
-            (
-                vr::P1,
-                "p1",
-                "Pa",
-                Some("MPa"),
-                "Inlet (extension side) active chamber pressure",
-            ),
-            (
-                vr::P2,
-                "p2",
-                "Pa",
-                Some("MPa"),
-                "Outlet active chamber pressure",
-            ),
-            (
-                vr::P_ACC,
-                "p_acc",
-                "Pa",
-                Some("MPa"),
-                "Passive chamber / accumulator pressure, Eq. 15",
-            ),
-            (
-                vr::X_V,
-                "x_v",
-                "m",
-                None,
-                "Held valve opening (PID output after clamp)",
-            ),
-            (
-                vr::POWER,
-                "power",
-                "W",
-                None,
-                "Hydraulic power drawn from the supply, P_s*q_supply",
-            ),
-            (
-                vr::FORCE_ACTIVE,
-                "force_active",
-                "N",
-                Some("kN"),
-                "Active force 2 A_a (P1 - P2)",
-            ),
-        ];
-        for (r, name, unit, disp, desc) in outs {
-            let deps: &[&str] = if r == vr::X_REF {
-                &["heave_ref", "pitch_ref"]
-            } else {
-                OUT_NO_FEEDTHROUGH
-            };
-            let v = b
-                .real(r, name, Output, Continuous)
-                .unit(unit)
-                .depends_on(deps)
-                .describe(desc);
-            if let Some(du) = disp {
-                v.display_unit(du);
-            }
-        }
-        b.real(vr::P0, "p0", Causality::CalculatedParameter, Fixed)
-            .unit("Pa")
-            .display_unit("MPa")
-            .describe("Accumulator pre-charge P0 = static_load / (2 area_passive)");
-        b.boolean(vr::STROKE_SATURATED, "stroke_saturated", Output, Discrete)
-            .depends_on(&[])
-            .describe("Piston beyond +-stroke (on the end stop) during the last step");
-        b.boolean(vr::VALVE_SATURATED, "valve_saturated", Output, Discrete)
-            .depends_on(&[])
-            .describe("PID output clamped at +-valve_limit during the last step");
+        fmi2_export::table::describe(&mut b, table());
         b.finish()
     }
 

@@ -154,40 +154,10 @@ impl Params {
         0.5 * self.supply_pressure_pa
     }
 
-    /// Check ranges; the message names the parameter (by its FMI name) and the expected range.
+    /// Check the rules between parameters (each parameter's own range is declared in the FMU's
+    /// variable table, [`crate::fmu::table`]); the message names the parameter (by its FMI name)
+    /// and what was expected.
     pub fn validate(&self) -> Result<(), String> {
-        let pos = [
-            ("area_passive", self.area_passive_m2),
-            ("area_active", self.area_active_m2),
-            ("gas_volume", self.gas_volume_m3),
-            ("gas_exponent", self.gas_exponent),
-            ("supply_pressure", self.supply_pressure_pa),
-            ("cd", self.cd),
-            ("throttle_gradient", self.throttle_gradient_m),
-            ("oil_density", self.oil_density_kg_m3),
-            ("bulk_modulus", self.bulk_modulus_pa),
-            ("piston_mass", self.piston_mass_kg),
-            ("static_load", self.static_load_n),
-            ("chamber_volume", self.chamber_volume_m3),
-            ("stroke", self.stroke_m),
-            ("valve_limit", self.valve_limit_m),
-            ("dp_laminar", self.dp_laminar_pa),
-            ("p_min", self.p_min_pa),
-            ("end_stop_stiffness", self.end_stop_stiffness_n_m),
-        ];
-        for (name, v) in pos {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name}: expected a finite value > 0, found {v}"));
-            }
-        }
-        for (name, v) in [
-            ("damping", self.damping_n_s_m),
-            ("end_stop_damping", self.end_stop_damping_n_s_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name}: expected a finite value >= 0, found {v}"));
-            }
-        }
         // Chambers must keep a positive volume over the whole stroke (plus 5 % overtravel).
         let vmin = self.chamber_volume_m3 - self.area_active_m2 * self.stroke_m * 1.05;
         if vmin <= 0.0 {
