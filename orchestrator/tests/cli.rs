@@ -9,6 +9,18 @@ fn master() -> Command {
     Command::new(env!("CARGO_BIN_EXE_sahc-master"))
 }
 
+/// `sahc-master run <sys> <args..> --quiet --output <out>`.
+fn run_to(sys: &Path, args: &[&str], out: &Path) -> std::process::Output {
+    master()
+        .arg("run")
+        .arg(sys)
+        .args(args)
+        .args(["--quiet", "--output"])
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 fn setup() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     common::build_ctest_fmu(dir.path());
@@ -28,22 +40,18 @@ fn lines(p: &Path) -> Vec<String> {
 fn run_ok_writes_results_and_stats() {
     let (dir, sys) = setup();
     let out = dir.path().join("res.csv");
-    let o = master()
-        .arg("run")
-        .arg(&sys)
-        .args([
+    let o = run_to(
+        &sys,
+        &[
             "--stop",
             "1",
             "--algorithm",
             "gauss-seidel",
             "--set",
             "c1.u=1",
-            "--quiet",
-            "--output",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -69,22 +77,18 @@ fn run_ok_writes_results_and_stats() {
     );
     // recording a subset, decimated
     let out2 = dir.path().join("sub.csv");
-    let o = master()
-        .arg("run")
-        .arg(&sys)
-        .args([
+    let o = run_to(
+        &sys,
+        &[
             "--stop",
             "1",
             "--record",
             "c3.y,c1.y",
             "--record-every",
             "10",
-            "--quiet",
-            "--output",
-        ])
-        .arg(&out2)
-        .output()
-        .unwrap();
+        ],
+        &out2,
+    );
     assert_eq!(o.status.code(), Some(0));
     let l = lines(&out2);
     assert_eq!(l[0], "\"time\",\"c3.y\",\"c1.y\"");

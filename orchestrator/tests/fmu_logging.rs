@@ -9,10 +9,10 @@ mod common;
 use orchestrator::fmu::{FmuLibrary, LogSettings, LogWriter};
 use orchestrator::run::{instantiate_logged, run_system, LogOptions, RunOptions};
 use orchestrator::slave::Slave;
-use orchestrator::system::{load_with, LoadOptions, SystemStructure};
+use orchestrator::system::SystemStructure;
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 /// A writer whose bytes the test can read back.
@@ -38,39 +38,6 @@ impl Captured {
     }
 }
 
-fn fmu_dir() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    let d = target.join("fmu");
-    let need = [
-        "barge_motion",
-        "sahc_cylinder",
-        "sling_set",
-        "wreck_dynamics",
-    ];
-    if need.iter().all(|n| d.join(format!("{n}.fmu")).is_file()) {
-        Some(d)
-    } else {
-        eprintln!(
-            "SKIPPED: packaged FMUs not found in {} (run `cargo xtask package`)",
-            d.display()
-        );
-        None
-    }
-}
-
-fn oracle() -> Option<SystemStructure> {
-    let d = fmu_dir()?;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/oracle.ssd");
-    let opts = LoadOptions {
-        fmu_dirs: vec![d],
-        require_fmus: true,
-    };
-    Some(load_with(&path, &opts).expect("load oracle.ssd").system)
-}
-
 fn step_cylinder(s: &mut dyn Slave, steps: usize) {
     s.setup(0.0, None).unwrap();
     s.enter_initialization().unwrap();
@@ -82,7 +49,9 @@ fn step_cylinder(s: &mut dyn Slave, steps: usize) {
 
 #[test]
 fn instances_are_created_with_logging_off_unless_asked() {
-    let Some(d) = fmu_dir() else { return };
+    let Some(d) = common::packaged_fmus() else {
+        return;
+    };
     let lib = FmuLibrary::load(&d.join("sahc_cylinder.fmu")).unwrap();
     // off: the FMU forwards no OK-status message (its instantiation and step events)
     let mut quiet = lib.instantiate("quiet").unwrap();
@@ -109,7 +78,9 @@ fn instances_are_created_with_logging_off_unless_asked() {
 
 #[test]
 fn logging_only_the_listed_categories() {
-    let Some(d) = fmu_dir() else { return };
+    let Some(d) = common::packaged_fmus() else {
+        return;
+    };
     let lib = FmuLibrary::load(&d.join("sahc_cylinder.fmu")).unwrap();
     let out = Captured::default();
     let physics_only = LogSettings {
@@ -136,7 +107,9 @@ fn logging_only_the_listed_categories() {
 
 #[test]
 fn the_sink_keeps_a_bounded_number_of_messages() {
-    let Some(d) = fmu_dir() else { return };
+    let Some(d) = common::packaged_fmus() else {
+        return;
+    };
     let lib = FmuLibrary::load(&d.join("sahc_cylinder.fmu")).unwrap();
     let on = LogSettings {
         enabled: true,
@@ -184,7 +157,9 @@ fn run_oracle(sys: &SystemStructure, out: &Path, log: LogOptions) -> String {
 
 #[test]
 fn results_are_bit_identical_with_logging_on_and_off() {
-    let Some(sys) = oracle() else { return };
+    let Some(sys) = common::oracle_system() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let off = run_oracle(&sys, &dir.path().join("off.csv"), LogOptions::default());
     let log_file = dir.path().join("run.log");

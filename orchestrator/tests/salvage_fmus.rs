@@ -2,45 +2,13 @@
 //! system examples/salvage/oracle.ssd: runs, restarts bit-identically, both algorithms.
 //! Skipped (with a note) when the FMUs have not been packaged.
 
+mod common;
+
 use orchestrator::algorithm::AlgorithmKind;
 use orchestrator::run::{instantiate, instantiate_cached, run_system, RunOptions};
-use orchestrator::system::{load_with, LoadOptions, SystemStructure};
+
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-fn fmu_dir() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    let d = target.join("fmu");
-    let need = [
-        "barge_motion",
-        "sahc_cylinder",
-        "sling_set",
-        "wreck_dynamics",
-        "sensor_filter",
-    ];
-    if need.iter().all(|n| d.join(format!("{n}.fmu")).is_file()) {
-        Some(d)
-    } else {
-        eprintln!(
-            "SKIPPED: packaged FMUs not found in {} (run `cargo xtask package`)",
-            d.display()
-        );
-        None
-    }
-}
-
-fn oracle() -> Option<SystemStructure> {
-    let d = fmu_dir()?;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/oracle.ssd");
-    let opts = LoadOptions {
-        fmu_dirs: vec![d],
-        require_fmus: true,
-    };
-    Some(load_with(&path, &opts).expect("load oracle.ssd").system)
-}
+use std::path::Path;
 
 fn read(p: &Path) -> Vec<String> {
     std::fs::read_to_string(p)
@@ -63,7 +31,9 @@ fn col(lines: &[String], name: &str) -> Vec<f64> {
 
 #[test]
 fn salvage_system_runs_with_both_algorithms() {
-    let Some(sys) = oracle() else { return };
+    let Some(sys) = common::oracle_system() else {
+        return;
+    };
     assert!(
         sys.components.len() >= 12,
         "{} components",
@@ -95,7 +65,9 @@ fn salvage_system_runs_with_both_algorithms() {
 }
 
 fn restart(same_unpack: bool) {
-    let Some(sys) = oracle() else { return };
+    let Some(sys) = common::oracle_system() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let (full, part, ck) = (
         dir.path().join("full.csv"),
@@ -153,7 +125,9 @@ fn salvage_restart_in_a_fresh_unpack_directory() {
 /// `predictor_kalman.ssd` (noisy, filtered input; the Kalman predictor has a model for it), its `.ssv` files and the packaged FMUs) runs through the CLI.
 #[test]
 fn salvage_ssp_packed_and_run_by_the_cli() {
-    let Some(fmus) = fmu_dir() else { return };
+    let Some(fmus) = common::packaged_fmus() else {
+        return;
+    };
     if !fmus.join("predictor_kalman.fmu").is_file() {
         eprintln!("SKIPPED: predictor_kalman.fmu not packaged");
         return;

@@ -71,3 +71,44 @@ pub fn write_chain_osp(dir: &Path, n: usize, base_step: f64) -> PathBuf {
     std::fs::write(&p, xml).unwrap();
     p
 }
+
+/// The packaged FMUs of the salvage system (`$CARGO_TARGET_DIR/fmu` or `target/fmu`), or `None`
+/// with a SKIPPED message when `cargo xtask package` has not run.
+pub fn packaged_fmus() -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let d = target.join("fmu");
+    let need = [
+        "barge_motion",
+        "sahc_cylinder",
+        "sling_set",
+        "wreck_dynamics",
+        "sensor_filter",
+    ];
+    if need.iter().all(|n| d.join(format!("{n}.fmu")).is_file()) {
+        Some(d)
+    } else {
+        eprintln!(
+            "SKIPPED: packaged FMUs not found in {} (run `cargo xtask package`)",
+            d.display()
+        );
+        None
+    }
+}
+
+/// `examples/salvage/oracle.ssd` loaded against the packaged FMUs.
+pub fn oracle_system() -> Option<orchestrator::system::SystemStructure> {
+    let d = packaged_fmus()?;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/salvage/oracle.ssd");
+    let opts = orchestrator::system::LoadOptions {
+        fmu_dirs: vec![d],
+        require_fmus: true,
+    };
+    Some(
+        orchestrator::system::load_with(&path, &opts)
+            .expect("load oracle.ssd")
+            .system,
+    )
+}
