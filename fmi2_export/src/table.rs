@@ -105,7 +105,8 @@ pub struct Var<S> {
     /// Exclusive lower bound (checked by [`read`]; FMI's `min` is inclusive, so not written).
     pub above: Option<f64>,
     pub description: &'static str,
-    /// Feedthrough dependencies of an output on inputs, by name (`&[]`: none).
+    /// Feedthrough dependencies of an output on inputs, by name (`&[]`: none). In an array's
+    /// entry, `{}` in a name stands for the element's own number (`sling[{}].x_c`).
     pub depends_on: Option<&'static [&'static str]>,
     pub bind: Option<Bind<S>>,
 }
@@ -273,7 +274,10 @@ fn declare<S>(b: &mut Builder, v: &Var<S>, i: u32) {
         m = m.describe(v.description);
     }
     if let Some(d) = v.depends_on {
-        m.depends_on(d);
+        let own = (i + 1).to_string();
+        let d: Vec<String> = d.iter().map(|n| n.replace("{}", &own)).collect();
+        let d: Vec<&str> = d.iter().map(String::as_str).collect();
+        m.depends_on(&d);
     }
 }
 
@@ -502,6 +506,7 @@ mod tests {
             .bind_f64_at(|s, i| s.xs.get_mut(i));
         Real HEAVE: Output Continuous "heave" .unit("m").depends_on(&[]);
         Boolean FLAG: Output Discrete "flag";
+        Real YS[2]: Output Continuous "y[{}]" .depends_on(&["heave", "x[{}]"]);
     }
 
     fn values() -> Values {
@@ -512,7 +517,7 @@ mod tests {
 
     #[test]
     fn value_references_are_dense_per_type_in_table_order() {
-        assert_eq!((vr::MASS, vr::XS, vr::HEAVE), (0, 1, 4));
+        assert_eq!((vr::MASS, vr::XS, vr::HEAVE, vr::YS), (0, 1, 4, 5));
         assert_eq!((vr::MODE, vr::FLAG), (0, 0));
     }
 
@@ -524,9 +529,22 @@ mod tests {
         let names: Vec<_> = md.variables.iter().map(|v| v.name.as_str()).collect();
         assert_eq!(
             names,
-            ["mass", "mode", "x[1]", "x[2]", "x[3]", "heave", "flag"]
+            ["mass", "mode", "x[1]", "x[2]", "x[3]", "heave", "flag", "y[1]", "y[2]"]
         );
         assert_eq!(md.variable("x[3]").map(|v| v.value_reference), Some(3));
+    }
+
+    #[test]
+    fn array_dependencies_name_the_same_element() {
+        let mut b = Builder::new("t", "t");
+        describe(&mut b, table());
+        let md = b.finish();
+        let deps = |n: &str| md.variable(n).and_then(|v| v.dependencies.clone());
+        assert_eq!(
+            deps("y[2]"),
+            Some(vec!["heave".to_string(), "x[2]".to_string()])
+        );
+        assert_eq!(deps("heave"), Some(vec![]));
     }
 
     #[test]
