@@ -1,38 +1,89 @@
 //! The `sling_set` FMU: nine slings, algebraic (no state), feedthrough from every input.
+//!
+//! Each variable is declared once, in the `variables!` table: the value references, the model
+//! description and the parameter range checks come from it.
 
 use crate::physics::{self, Params, Pose, N};
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};
 
-/// Value references (Real unless noted).
-pub mod vr {
-    use super::N;
-    pub const BARGE_HEAVE: u32 = 0;
-    pub const BARGE_PITCH: u32 = 1;
-    pub const WRECK_HEAVE: u32 = 2;
-    pub const WRECK_PITCH: u32 = 3;
+/// Every input: the feedthrough dependencies of the outputs that sum over the slings.
+const ALL_INPUTS: &[&str] = &[
+    "barge_heave",
+    "barge_pitch",
+    "wreck_heave",
+    "wreck_pitch",
+    "sling[1].x_c",
+    "sling[2].x_c",
+    "sling[3].x_c",
+    "sling[4].x_c",
+    "sling[5].x_c",
+    "sling[6].x_c",
+    "sling[7].x_c",
+    "sling[8].x_c",
+    "sling[9].x_c",
+];
+
+/// The inputs one sling's outputs depend on: the two poses and its own lifter.
+const OWN_INPUTS: &[&str] = &[
+    "barge_heave",
+    "barge_pitch",
+    "wreck_heave",
+    "wreck_pitch",
+    "sling[{}].x_c",
+];
+
+fmi2_export::variables! {
+    fn table() -> [Params] { let d = Params::default(); };
+    Real BARGE_HEAVE: Input Continuous "barge_heave" .unit("m").start(0.0)
+        .describe("True barge heave z_b");
+    Real BARGE_PITCH: Input Continuous "barge_pitch" .unit("rad").display_unit("deg").start(0.0)
+        .describe("True barge pitch, paper convention (+x end up)");
+    Real WRECK_HEAVE: Input Continuous "wreck_heave" .unit("m").start(0.0)
+        .describe("Wreck heave about static equilibrium");
+    Real WRECK_PITCH: Input Continuous "wreck_pitch" .unit("rad").display_unit("deg").start(0.0)
+        .describe("Wreck pitch, paper convention (+x end up)");
     /// `sling[i].x_c` = X_C + i − 1.
-    pub const X_C: u32 = 4;
-    pub const STIFFNESS: u32 = X_C + N as u32;
-    pub const STATIC_TENSION: u32 = STIFFNESS + 1;
-    pub const STATIC_TENSION_WRECK: u32 = STIFFNESS + 2;
-    pub const OVERLOAD_TENSION: u32 = STIFFNESS + 3;
+    Real X_C[N]: Input Continuous "sling[{}].x_c" .unit("m").start(0.0)
+        .describe("SAHC displacement of this lifter (extension lengthens the sling)");
+    Real STIFFNESS: Parameter Fixed "stiffness" .unit("N/m").start(d.stiffness_n_m).above(0.0)
+        .bind_f64(|p| &mut p.stiffness_n_m).describe("k_s per sling (Table 3)");
+    Real STATIC_TENSION: Parameter Fixed "static_tension" .unit("N").display_unit("kN")
+        .start(d.static_tension_top_n).above(0.0).bind_f64(|p| &mut p.static_tension_top_n)
+        .describe("Static top tension per sling, 572 t*g (Sect. 2.1)");
+    Real STATIC_TENSION_WRECK: Parameter Fixed "static_tension_wreck" .unit("N")
+        .display_unit("kN").start(d.static_tension_wreck_n).above(0.0)
+        .bind_f64(|p| &mut p.static_tension_wreck_n)
+        .describe("Static wreck-end tension per sling, 518 t*g (Sect. 2.1); slack when the wreck end reaches 0");
+    Real OVERLOAD_TENSION: Parameter Fixed "overload_tension" .unit("N").display_unit("kN")
+        .start(d.overload_tension_n).above(0.0).bind_f64(|p| &mut p.overload_tension_n)
+        .describe("Top tension flagged as overload: (500 t claw rating + 240 t claw + 53.98 t sling)*g");
     /// `barge_x[i]` = BARGE_X + i − 1.
-    pub const BARGE_X: u32 = STIFFNESS + 4;
+    Real BARGE_X[N]: Parameter Fixed "barge_x[{}]" .unit("m").start(d.barge_x_m.to_vec())
+        .bind_f64_at(|p, i| p.barge_x_m.get_mut(i)).describe("Lifter x on the barge");
     /// `wreck_x[i]` = WRECK_X + i − 1.
-    pub const WRECK_X: u32 = BARGE_X + N as u32;
+    Real WRECK_X[N]: Parameter Fixed "wreck_x[{}]" .unit("m").start(d.wreck_x_m.to_vec())
+        .bind_f64_at(|p, i| p.wreck_x_m.get_mut(i)).describe("Lifted point x on the wreck");
     /// `sling[i].tension` = TENSION + i − 1.
-    pub const TENSION: u32 = WRECK_X + N as u32;
+    Real TENSION[N]: Output Continuous "sling[{}].tension" .unit("N").display_unit("kN")
+        .depends_on(OWN_INPUTS)
+        .describe("Top tension, static + k_s*dl, wreck end clamped at 0 when slack");
     /// `sling[i].elongation` = ELONGATION + i − 1.
-    pub const ELONGATION: u32 = TENSION + N as u32;
-    pub const FORCE: u32 = ELONGATION + N as u32;
-    pub const MOMENT: u32 = FORCE + 1;
-    pub const MAX_TENSION: u32 = FORCE + 2;
+    Real ELONGATION[N]: Output Continuous "sling[{}].elongation" .unit("m")
+        .depends_on(OWN_INPUTS).describe("Elongation dl from the static state (Eq. 4)");
+    Real FORCE: Output Continuous "force" .unit("N").display_unit("kN").depends_on(ALL_INPUTS)
+        .describe("Deviation force on the wreck (upward), sum of dynamic sling tensions");
+    Real MOMENT: Output Continuous "moment" .unit("N.m").depends_on(ALL_INPUTS)
+        .describe("Deviation moment on the wreck (Eq. 10), positive raises +x");
+    Real MAX_TENSION: Output Continuous "max_tension" .unit("N").display_unit("kN")
+        .depends_on(ALL_INPUTS).describe("Largest top tension");
     /// Boolean `sling[i].slack` = SLACK + i − 1.
-    pub const SLACK: u32 = 0;
+    Boolean SLACK[N]: Output Discrete "sling[{}].slack" .depends_on(OWN_INPUTS)
+        .describe("Wreck end slack (tension clamped)");
     /// Boolean `sling[i].overload` = OVERLOAD + i − 1.
-    pub const OVERLOAD: u32 = N as u32;
+    Boolean OVERLOAD[N]: Output Discrete "sling[{}].overload" .depends_on(OWN_INPUTS)
+        .describe("Top tension above overload_tension");
 }
 
 /// The sling set (parameters only; it has no state).
@@ -43,24 +94,16 @@ pub struct SlingSet {
 }
 
 impl SlingSet {
+    /// The parameters, range-checked by the table; the one rule across two of them here.
     fn read_params(values: &Values) -> Result<Params, ModelError> {
-        let mut p = Params {
-            stiffness_n_m: values.real(vr::STIFFNESS),
-            static_tension_top_n: values.real(vr::STATIC_TENSION),
-            static_tension_wreck_n: values.real(vr::STATIC_TENSION_WRECK),
-            overload_tension_n: values.real(vr::OVERLOAD_TENSION),
-            ..Params::default()
-        };
-        for (i, (bx, wx)) in p
-            .barge_x_m
-            .iter_mut()
-            .zip(p.wreck_x_m.iter_mut())
-            .enumerate()
-        {
-            *bx = values.real(vr::BARGE_X + i as u32);
-            *wx = values.real(vr::WRECK_X + i as u32);
+        let mut p = Params::default();
+        fmi2_export::table::read(table(), values, &mut p)?;
+        if p.static_tension_wreck_n > p.static_tension_top_n {
+            return Err(ModelError::Error(format!(
+                "static_tension_wreck: expected static_tension_wreck <= static_tension = {} N, found {}",
+                p.static_tension_top_n, p.static_tension_wreck_n
+            )));
         }
-        p.validate().map_err(ModelError::Error)?;
         Ok(p)
     }
 
@@ -118,151 +161,15 @@ impl SlingSet {
     }
 }
 
-fn name(prefix: &str, i: usize, suffix: &str) -> String {
-    format!("{prefix}[{}]{suffix}", i + 1)
-}
-
 impl Model for SlingSet {
     fn description() -> ModelDescription {
-        use Causality::{Input, Output, Parameter};
-        use Variability::{Continuous, Discrete, Fixed};
-        let d = Params::default();
         let mut b = Builder::new(
             "sling_set",
             "Nine vertical linear-spring lifting slings (Zhang et al. 2023, Eqs. 2-6, 10), algebraic, deviation force and moment on the wreck",
         );
         b.log_category("logPhysics", "Slack onsets");
         b.default_experiment(0.0, 200.0, 1e-3);
-        b.real(vr::BARGE_HEAVE, "barge_heave", Input, Continuous)
-            .unit("m")
-            .start(0.0)
-            .describe("True barge heave z_b");
-        b.real(vr::BARGE_PITCH, "barge_pitch", Input, Continuous)
-            .unit("rad")
-            .display_unit("deg")
-            .start(0.0)
-            .describe("True barge pitch, paper convention (+x end up)");
-        b.real(vr::WRECK_HEAVE, "wreck_heave", Input, Continuous)
-            .unit("m")
-            .start(0.0)
-            .describe("Wreck heave about static equilibrium");
-        b.real(vr::WRECK_PITCH, "wreck_pitch", Input, Continuous)
-            .unit("rad")
-            .display_unit("deg")
-            .start(0.0)
-            .describe("Wreck pitch, paper convention (+x end up)");
-        let xc_names: Vec<String> = (0..N).map(|i| name("sling", i, ".x_c")).collect();
-        for (i, n) in xc_names.iter().enumerate() {
-            b.real(vr::X_C + i as u32, n, Input, Continuous)
-                .unit("m")
-                .start(0.0)
-                .describe("SAHC displacement of this lifter (extension lengthens the sling)");
-        }
-        b.real(vr::STIFFNESS, "stiffness", Parameter, Fixed)
-            .unit("N/m")
-            .start(d.stiffness_n_m)
-            .describe("k_s per sling (Table 3)");
-        b.real(vr::STATIC_TENSION, "static_tension", Parameter, Fixed)
-            .unit("N")
-            .display_unit("kN")
-            .start(d.static_tension_top_n)
-            .describe("Static top tension per sling, 572 t*g (Sect. 2.1)");
-        b.real(vr::STATIC_TENSION_WRECK, "static_tension_wreck", Parameter, Fixed)
-            .unit("N")
-            .display_unit("kN")
-            .start(d.static_tension_wreck_n)
-            .describe("Static wreck-end tension per sling, 518 t*g (Sect. 2.1); slack when the wreck end reaches 0");
-        b.real(vr::OVERLOAD_TENSION, "overload_tension", Parameter, Fixed)
-            .unit("N")
-            .display_unit("kN")
-            .start(d.overload_tension_n)
-            .describe("Top tension flagged as overload: (500 t claw rating + 240 t claw + 53.98 t sling)*g");
-        for (i, x) in d.barge_x_m.iter().enumerate() {
-            b.real(
-                vr::BARGE_X + i as u32,
-                &name("barge_x", i, ""),
-                Parameter,
-                Fixed,
-            )
-            .unit("m")
-            .start(*x)
-            .describe("Lifter x on the barge");
-        }
-        for (i, x) in d.wreck_x_m.iter().enumerate() {
-            b.real(
-                vr::WRECK_X + i as u32,
-                &name("wreck_x", i, ""),
-                Parameter,
-                Fixed,
-            )
-            .unit("m")
-            .start(*x)
-            .describe("Lifted point x on the wreck");
-        }
-        let base: [&str; 4] = ["barge_heave", "barge_pitch", "wreck_heave", "wreck_pitch"];
-        for (i, xn) in xc_names.iter().enumerate() {
-            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
-            b.real(
-                vr::TENSION + i as u32,
-                &name("sling", i, ".tension"),
-                Output,
-                Continuous,
-            )
-            .unit("N")
-            .display_unit("kN")
-            .depends_on(&deps)
-            .describe("Top tension, static + k_s*dl, wreck end clamped at 0 when slack");
-        }
-        for (i, xn) in xc_names.iter().enumerate() {
-            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
-            b.real(
-                vr::ELONGATION + i as u32,
-                &name("sling", i, ".elongation"),
-                Output,
-                Continuous,
-            )
-            .unit("m")
-            .depends_on(&deps)
-            .describe("Elongation dl from the static state (Eq. 4)");
-        }
-        let mut all: Vec<&str> = base.to_vec();
-        all.extend(xc_names.iter().map(|s| s.as_str()));
-        b.real(vr::FORCE, "force", Output, Continuous)
-            .unit("N")
-            .display_unit("kN")
-            .depends_on(&all)
-            .describe("Deviation force on the wreck (upward), sum of dynamic sling tensions");
-        b.real(vr::MOMENT, "moment", Output, Continuous)
-            .unit("N.m")
-            .depends_on(&all)
-            .describe("Deviation moment on the wreck (Eq. 10), positive raises +x");
-        b.real(vr::MAX_TENSION, "max_tension", Output, Continuous)
-            .unit("N")
-            .display_unit("kN")
-            .depends_on(&all)
-            .describe("Largest top tension");
-        for (i, xn) in xc_names.iter().enumerate() {
-            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
-            b.boolean(
-                vr::SLACK + i as u32,
-                &name("sling", i, ".slack"),
-                Output,
-                Discrete,
-            )
-            .depends_on(&deps)
-            .describe("Wreck end slack (tension clamped)");
-        }
-        for (i, xn) in xc_names.iter().enumerate() {
-            let deps = [base[0], base[1], base[2], base[3], xn.as_str()];
-            b.boolean(
-                vr::OVERLOAD + i as u32,
-                &name("sling", i, ".overload"),
-                Output,
-                Discrete,
-            )
-            .depends_on(&deps)
-            .describe("Top tension above overload_tension");
-        }
+        fmi2_export::table::describe(&mut b, table());
         b.finish()
     }
 
@@ -301,5 +208,38 @@ impl Model for SlingSet {
 
     fn update_outputs(&mut self, values: &mut Values, t: f64) -> Result<(), ModelError> {
         self.compute(values, t, &mut fmi2_export::NoLog)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use modeldesc::Causality;
+
+    #[test]
+    fn summed_outputs_depend_on_every_input() {
+        let md = SlingSet::description();
+        let inputs: Vec<&str> = md
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.name.as_str())
+            .collect();
+        assert_eq!(inputs, ALL_INPUTS);
+    }
+
+    #[test]
+    fn wreck_end_tension_above_the_top_tension_is_refused() {
+        let mut values = Values::from_description(&SlingSet::description());
+        values.set_real(vr::STATIC_TENSION_WRECK, 6e6);
+        let e = SlingSet::read_params(&values).unwrap_err();
+        let ModelError::Error(m) = e else {
+            panic!("{e:?}")
+        };
+        assert!(
+            m.starts_with("static_tension_wreck: expected static_tension_wreck <= static_tension"),
+            "{m}"
+        );
+        assert!(m.ends_with("found 6000000"), "{m}");
     }
 }

@@ -1,33 +1,69 @@
 //! The `wreck_dynamics` FMU: RK4 sub-steps on the grid `t0 + n·dt`, force and moment held.
+//!
+//! Each variable is declared once, in the `variables!` table: the value references, the model
+//! description and the parameter range checks come from it.
 
 use crate::physics::{self, MassVariant, Params, State};
 use crate::stepper::Grid;
 use fmi2_export::{InstantiateContext, Log, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};
 
-/// Value references (Real unless noted).
-pub mod vr {
-    pub const FORCE: u32 = 0;
-    pub const MOMENT: u32 = 1;
-    pub const MASS: u32 = 2;
-    pub const INERTIA: u32 = 3;
-    pub const ADDED_MASS_FACTOR: u32 = 4;
-    pub const CD: u32 = 5;
-    pub const LENGTH: u32 = 6;
-    pub const BREADTH: u32 = 7;
-    pub const RHO_SEA: u32 = 8;
-    pub const INTERNAL_STEP: u32 = 9;
-    pub const HEAVE_START: u32 = 10;
-    pub const PITCH_START: u32 = 11;
-    pub const HEAVE: u32 = 12;
-    pub const PITCH: u32 = 13;
-    pub const HEAVE_RATE: u32 = 14;
-    pub const PITCH_RATE: u32 = 15;
-    pub const DYNAMIC_MASS: u32 = 16;
-    pub const DYNAMIC_INERTIA: u32 = 17;
-    /// Integer `mass_variant`.
-    pub const MASS_VARIANT: u32 = 0;
+/// The parameters as read, before the mass variant picks the mass and inertia in use.
+#[derive(Default)]
+struct Settings {
+    params: Params,
+    mass_variant: i32,
+    internal_step_s: f64,
+    heave_start_m: f64,
+    pitch_start_rad: f64,
+}
+
+fmi2_export::variables! {
+    fn table() -> [Settings] { let d = Params::default(); };
+    Real FORCE: Input Continuous "force" .unit("N").display_unit("kN").start(0.0)
+        .describe("Deviation of the total sling force from its static value (upward)");
+    Real MOMENT: Input Continuous "moment" .unit("N.m").start(0.0)
+        .describe("Deviation sling moment (Eq. 10), positive raises +x");
+    Real MASS: Parameter Fixed "mass" .unit("kg").start(d.mass_kg).above(0.0)
+        .bind_f64(|s| &mut s.params.mass_kg)
+        .describe("Wreck mass before k_add; used when mass_variant = 2 (default = variant B, 4660 t)");
+    Real INERTIA: Parameter Fixed "inertia" .unit("kg.m2").start(d.inertia_kg_m2).above(0.0)
+        .bind_f64(|s| &mut s.params.inertia_kg_m2)
+        .describe("Pitch inertia before k_add; used when mass_variant = 2 (default = variant B)");
+    Real ADDED_MASS_FACTOR: Parameter Fixed "added_mass_factor" .start(d.added_mass_factor)
+        .above(0.0).bind_f64(|s| &mut s.params.added_mass_factor)
+        .describe("k_add on mass and inertia (Table 3)");
+    Real CD: Parameter Fixed "cd" .start(d.cd).min(0.0).bind_f64(|s| &mut s.params.cd)
+        .describe("Drag shape coefficient C_D (not in the paper; 0 = no drag)");
+    Real LENGTH: Parameter Fixed "length" .unit("m").start(d.length_m).above(0.0)
+        .bind_f64(|s| &mut s.params.length_m).describe("L_w (Sect. 2.1)");
+    Real BREADTH: Parameter Fixed "breadth" .unit("m").start(d.breadth_m).above(0.0)
+        .bind_f64(|s| &mut s.params.breadth_m).describe("B_w (Sect. 2.1)");
+    Real RHO_SEA: Parameter Fixed "rho_sea" .unit("kg/m3").start(d.rho_sea_kg_m3).above(0.0)
+        .bind_f64(|s| &mut s.params.rho_sea_kg_m3).describe("Sea water density");
+    Real INTERNAL_STEP: Parameter Fixed "internal_step" .unit("s").start(1e-3).above(0.0)
+        .max(0.05).bind_f64(|s| &mut s.internal_step_s)
+        .describe("Fixed RK4 sub-step on the grid t0 + n*dt");
+    Real HEAVE_START: Parameter Fixed "heave_start" .unit("m").start(0.0)
+        .bind_f64(|s| &mut s.heave_start_m).describe("Initial heave deviation");
+    Real PITCH_START: Parameter Fixed "pitch_start" .unit("rad").start(0.0)
+        .bind_f64(|s| &mut s.pitch_start_rad).describe("Initial pitch deviation");
+    Integer MASS_VARIANT: Parameter Fixed "mass_variant" .start(1).range(0.0, 2.0)
+        .bind_i32(|s| &mut s.mass_variant)
+        .describe("0 = paper-literal 2500 t / 1.7e9 kg.m2, 1 = wreck + claws 4660 t / 3.14e9 (9 x 518 t per sling), 2 = mass/inertia parameters");
+    Real HEAVE: Output Continuous "heave" .unit("m").depends_on(&[])
+        .describe("Wreck heave about static equilibrium, upward");
+    Real PITCH: Output Continuous "pitch" .unit("rad").display_unit("deg").depends_on(&[])
+        .describe("Wreck pitch, +x end up");
+    Real HEAVE_RATE: Output Continuous "heave_rate" .unit("m/s").depends_on(&[])
+        .describe("Heave velocity");
+    Real PITCH_RATE: Output Continuous "pitch_rate" .unit("rad/s").depends_on(&[])
+        .describe("Pitch rate");
+    Real DYNAMIC_MASS: CalculatedParameter Fixed "dynamic_mass" .unit("kg")
+        .describe("k_add * mass in use");
+    Real DYNAMIC_INERTIA: CalculatedParameter Fixed "dynamic_inertia" .unit("kg.m2")
+        .describe("k_add * inertia in use");
 }
 
 /// The wreck.
@@ -67,141 +103,12 @@ impl WreckDynamics {
 
 impl Model for WreckDynamics {
     fn description() -> ModelDescription {
-        use Causality::{CalculatedParameter, Input, Output, Parameter};
-        use Variability::{Continuous, Fixed};
-        let d = Params::default();
         let mut b = Builder::new(
             "wreck_dynamics",
             "Wreck heave and pitch about static equilibrium with quadratic drag (Zhang et al. 2023, Eqs. 7-14)",
         );
         b.default_experiment(0.0, 200.0, 1e-3);
-        b.real(vr::FORCE, "force", Input, Continuous)
-            .unit("N")
-            .display_unit("kN")
-            .start(0.0)
-            .describe("Deviation of the total sling force from its static value (upward)");
-        b.real(vr::MOMENT, "moment", Input, Continuous)
-            .unit("N.m")
-            .start(0.0)
-            .describe("Deviation sling moment (Eq. 10), positive raises +x");
-        let params: [(u32, &str, Option<&str>, f64, &str); 10] = [
-            (
-                vr::MASS,
-                "mass",
-                Some("kg"),
-                d.mass_kg,
-                "Wreck mass before k_add; used when mass_variant = 2 (default = variant B, 4660 t)",
-            ),
-            (
-                vr::INERTIA,
-                "inertia",
-                Some("kg.m2"),
-                d.inertia_kg_m2,
-                "Pitch inertia before k_add; used when mass_variant = 2 (default = variant B)",
-            ),
-            (
-                vr::ADDED_MASS_FACTOR,
-                "added_mass_factor",
-                None,
-                d.added_mass_factor,
-                "k_add on mass and inertia (Table 3)",
-            ),
-            (
-                vr::CD,
-                "cd",
-                None,
-                d.cd,
-                "Drag shape coefficient C_D (not in the paper; 0 = no drag)",
-            ),
-            (
-                vr::LENGTH,
-                "length",
-                Some("m"),
-                d.length_m,
-                "L_w (Sect. 2.1)",
-            ),
-            (
-                vr::BREADTH,
-                "breadth",
-                Some("m"),
-                d.breadth_m,
-                "B_w (Sect. 2.1)",
-            ),
-            (
-                vr::RHO_SEA,
-                "rho_sea",
-                Some("kg/m3"),
-                d.rho_sea_kg_m3,
-                "Sea water density",
-            ),
-            (
-                vr::INTERNAL_STEP,
-                "internal_step",
-                Some("s"),
-                1e-3,
-                "Fixed RK4 sub-step on the grid t0 + n*dt",
-            ),
-            (
-                vr::HEAVE_START,
-                "heave_start",
-                Some("m"),
-                0.0,
-                "Initial heave deviation",
-            ),
-            (
-                vr::PITCH_START,
-                "pitch_start",
-                Some("rad"),
-                0.0,
-                "Initial pitch deviation",
-            ),
-        ];
-        for (r, name, unit, start, desc) in params {
-            let v = b
-                .real(r, name, Parameter, Fixed)
-                .start(start)
-                .describe(desc);
-            if let Some(u) = unit {
-                v.unit(u);
-            }
-        }
-        b.integer(vr::MASS_VARIANT, "mass_variant", Parameter, Fixed)
-            .start_int(1)
-            .min(0.0)
-            .max(2.0)
-            .describe("0 = paper-literal 2500 t / 1.7e9 kg.m2, 1 = wreck + claws 4660 t / 3.14e9 (9 x 518 t per sling), 2 = mass/inertia parameters");
-        let outs: [(u32, &str, &str, &str); 4] = [
-            (
-                vr::HEAVE,
-                "heave",
-                "m",
-                "Wreck heave about static equilibrium, upward",
-            ),
-            (vr::PITCH, "pitch", "rad", "Wreck pitch, +x end up"),
-            (vr::HEAVE_RATE, "heave_rate", "m/s", "Heave velocity"),
-            (vr::PITCH_RATE, "pitch_rate", "rad/s", "Pitch rate"),
-        ];
-        for (r, name, unit, desc) in outs {
-            let v = b
-                .real(r, name, Output, Continuous)
-                .unit(unit)
-                .depends_on(&[])
-                .describe(desc);
-            if unit == "rad" {
-                v.display_unit("deg");
-            }
-        }
-        b.real(vr::DYNAMIC_MASS, "dynamic_mass", CalculatedParameter, Fixed)
-            .unit("kg")
-            .describe("k_add * mass in use");
-        b.real(
-            vr::DYNAMIC_INERTIA,
-            "dynamic_inertia",
-            CalculatedParameter,
-            Fixed,
-        )
-        .unit("kg.m2")
-        .describe("k_add * inertia in use");
+        fmi2_export::table::describe(&mut b, table());
         b.finish()
     }
 
@@ -221,36 +128,16 @@ impl Model for WreckDynamics {
         t: f64,
         _log: &mut dyn Log,
     ) -> Result<(), ModelError> {
-        let vi = values.integer(vr::MASS_VARIANT);
-        let variant = MassVariant::from_int(vi).ok_or_else(|| {
-            ModelError::Error(format!("mass_variant: expected 0 (paper-literal), 1 (wreck + claws) or 2 (custom), found {vi}"))
+        let mut s = Settings::default();
+        fmi2_export::table::read(table(), values, &mut s)?;
+        let variant = MassVariant::from_int(s.mass_variant).ok_or_else(|| {
+            ModelError::Error(format!("mass_variant: no variant {}", s.mass_variant))
         })?;
-        let (m, i) = variant.mass_inertia((values.real(vr::MASS), values.real(vr::INERTIA)));
-        let p = Params {
-            mass_kg: m,
-            inertia_kg_m2: i,
-            added_mass_factor: values.real(vr::ADDED_MASS_FACTOR),
-            cd: values.real(vr::CD),
-            length_m: values.real(vr::LENGTH),
-            breadth_m: values.real(vr::BREADTH),
-            rho_sea_kg_m3: values.real(vr::RHO_SEA),
-        };
-        p.validate().map_err(ModelError::Error)?;
-        let dt = values.real(vr::INTERNAL_STEP);
-        if !(dt.is_finite() && dt > 0.0 && dt <= 0.05) {
-            return Err(ModelError::Error(format!(
-                "internal_step: expected 0 < internal_step <= 0.05 s, found {dt}"
-            )));
-        }
-        let (z0, th0) = (values.real(vr::HEAVE_START), values.real(vr::PITCH_START));
-        if !(z0.is_finite() && th0.is_finite()) {
-            return Err(ModelError::Error(format!(
-                "heave_start/pitch_start: expected finite values, found {z0}, {th0}"
-            )));
-        }
-        *self = WreckDynamics::with_params(p, dt, t);
-        self.state.heave_m = z0;
-        self.state.pitch_rad = th0;
+        let mut p = s.params;
+        (p.mass_kg, p.inertia_kg_m2) = variant.mass_inertia((p.mass_kg, p.inertia_kg_m2));
+        *self = WreckDynamics::with_params(p, s.internal_step_s, t);
+        self.state.heave_m = s.heave_start_m;
+        self.state.pitch_rad = s.pitch_start_rad;
         self.write_outputs(values);
         Ok(())
     }
@@ -282,5 +169,51 @@ impl Model for WreckDynamics {
         }
         self.write_outputs(values);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn initialise(set: impl Fn(&mut Values)) -> Result<WreckDynamics, ModelError> {
+        let mut values = Values::from_description(&WreckDynamics::description());
+        set(&mut values);
+        let mut w = WreckDynamics::with_params(Params::default(), 1e-3, 0.0);
+        w.exit_initialization(&mut values, 0.0, &mut fmi2_export::NoLog)?;
+        Ok(w)
+    }
+
+    #[test]
+    fn mass_variant_picks_mass_and_inertia() {
+        let w = initialise(|v| {
+            v.set_integer(vr::MASS_VARIANT, 2);
+            v.set_real(vr::MASS, 3e6);
+        })
+        .unwrap();
+        assert_eq!(w.params.mass_kg, 3e6);
+        let w = initialise(|v| v.set_integer(vr::MASS_VARIANT, 0)).unwrap();
+        assert_eq!((w.params.mass_kg, w.params.inertia_kg_m2), (2.5e6, 1.7e9));
+    }
+
+    #[test]
+    fn parameters_outside_their_range_are_refused() {
+        let e = initialise(|v| v.set_integer(vr::MASS_VARIANT, 3)).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::Error("mass_variant: expected 0 <= mass_variant <= 2, found 3".into())
+        );
+        let e = initialise(|v| v.set_real(vr::INTERNAL_STEP, 0.1)).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::Error(
+                "internal_step: expected 0 < internal_step <= 0.05 s, found 0.1".into()
+            )
+        );
+        let e = initialise(|v| v.set_real(vr::CD, -1.0)).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::Error("cd: expected cd >= 0, found -1".into())
+        );
     }
 }
