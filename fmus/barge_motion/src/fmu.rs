@@ -16,7 +16,7 @@
 use crate::interp::Periodic;
 use crate::replay::ReplaySeries;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::{Builder, ModelDescription};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::{fig4_preset, SeaState};
 use seakeeping::synth::{generate, sample_count, BargeSeries};
@@ -24,29 +24,84 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Value references (dense from 0 per type).
-pub mod vr {
-    // Real
-    pub const HS: u32 = 0;
-    pub const TP: u32 = 1;
-    pub const GAMMA: u32 = 2;
-    pub const DURATION: u32 = 3;
-    pub const SYNTHESIS_STEP: u32 = 4;
-    pub const LEAD: u32 = 5;
-    pub const HEAVE: u32 = 6;
-    pub const PITCH: u32 = 7;
-    pub const HEAVE_RATE: u32 = 8;
-    pub const PITCH_RATE: u32 = 9;
-    pub const HEAVE_ORACLE: u32 = 10;
-    pub const PITCH_ORACLE: u32 = 11;
-    pub const WAVE: u32 = 12;
-    // Integer
-    pub const PRESET: u32 = 0;
-    pub const SEED: u32 = 1;
-    pub const SOURCE: u32 = 2;
-    // String
-    pub const SERIES_FILE: u32 = 0;
-    pub const RAO_FILE: u32 = 1;
+/// The parameters as the variable table reads them (ranges checked there).
+#[derive(Debug, Default)]
+pub(crate) struct Settings {
+    preset: i32,
+    hs_m: f64,
+    tp_s: f64,
+    gamma: f64,
+    seed: i32,
+    duration_s: f64,
+    synthesis_step_s: f64,
+    source: i32,
+    series_file: String,
+    rao_file: String,
+    lead_s: f64,
+}
+
+fmi2_export::variables! {
+    pub(crate) fn table() -> [Settings];
+    Integer PRESET: Parameter Fixed "preset" .start(5).range(0.0, 9.0)
+        .bind_i32(|s| &mut s.preset)
+        .describe("0 = custom sea state (hs, tp, gamma); 1..9 = Fig. 4: Tp 8/12/16 s x Hs 1/3/5 m, 5 = Hs 3 m / Tp 12 s (test set)");
+    Real HS: Parameter Fixed "hs" .unit("m").start(3.0).range(0.0, 30.0)
+        .bind_f64(|s| &mut s.hs_m)
+        .describe("Significant wave height (preset 0 only)");
+    Real TP: Parameter Fixed "tp" .unit("s").start(12.0).range(1.0, 40.0)
+        .bind_f64(|s| &mut s.tp_s)
+        .describe("JONSWAP peak period (preset 0 only)");
+    Real GAMMA: Parameter Fixed "gamma" .start(3.3).range(1.0, 20.0)
+        .bind_f64(|s| &mut s.gamma)
+        .describe("JONSWAP peak enhancement factor (preset 0 only)");
+    Integer SEED: Parameter Fixed "seed" .start(0)
+        .bind_i32(|s| &mut s.seed)
+        .describe("Phase seed (ChaCha8); with a preset, 0 = the preset's own seed (= its index)");
+    Real DURATION: Parameter Fixed "duration" .unit("s").start(2000.0).range(1e-3, 1e7)
+        .bind_f64(|s| &mut s.duration_s)
+        .describe("Synthesised record length = its period (times beyond wrap); Sect. 2.3: 2000 s");
+    Real SYNTHESIS_STEP: Parameter Fixed "synthesis_step" .unit("s").start(0.1).range(1e-4, 10.0)
+        .bind_f64(|s| &mut s.synthesis_step_s)
+        .describe("Synthesis grid; outputs are cubic-Hermite interpolated between grid points (Sect. 2.3: 0.1 s)");
+    Integer SOURCE: Parameter Fixed "source" .start(0).range(0.0, 1.0)
+        .bind_i32(|s| &mut s.source)
+        .describe("0 = JONSWAP synthesis, 1 = replay series_file");
+    String SERIES_FILE: Parameter Fixed "series_file" .start("")
+        .bind_string(|s| &mut s.series_file)
+        .describe("CSV with columns time [s], heave [m], pitch [rad, positive raises +x] (optional wave [m]); relative to resources/ unless absolute");
+    String RAO_FILE: Parameter Fixed "rao_file" .start("barge_rao.csv")
+        .bind_string(|s| &mut s.rao_file)
+        .describe("RAO table (Capytaine convention), relative to resources/ unless absolute");
+    Real LEAD: Parameter Fixed "lead" .unit("s").start(0.0).range(-1e6, 1e6)
+        .bind_f64(|s| &mut s.lead_s)
+        .describe("Oracle shift tau: *_oracle = true motion at t + tau (positive = future, negative = lag)");
+    Real HEAVE: Output Continuous "heave" .unit("m").depends_on(&[])
+        .describe("Barge heave at the CoG, positive up");
+    Real PITCH: Output Continuous "pitch" .unit("rad").display_unit("deg").depends_on(&[])
+        .describe("Barge pitch, paper Eq. 3 convention (positive raises the +x end)");
+    Real HEAVE_RATE: Output Continuous "heave_rate" .unit("m/s").depends_on(&[])
+        .describe("d(heave)/dt");
+    Real PITCH_RATE: Output Continuous "pitch_rate" .unit("rad/s").display_unit("deg/s")
+        .depends_on(&[]).describe("d(pitch)/dt");
+    Real HEAVE_ORACLE: Output Continuous "heave_oracle" .unit("m").depends_on(&[])
+        .describe("True heave at t + lead");
+    Real PITCH_ORACLE: Output Continuous "pitch_oracle" .unit("rad").display_unit("deg")
+        .depends_on(&[]).describe("True pitch at t + lead");
+    Real WAVE: Output Continuous "wave" .unit("m").depends_on(&[])
+        .describe("Incident wave elevation at the barge centre (0 in replay without a wave column)");
+}
+
+/// Most samples of a synthesised record (read_config and the restore checks).
+pub const MAX_SAMPLES: usize = 1 << 24;
+
+/// The sample count of a `duration_s` record on the grid `dt_s`, if it is 4 to [`MAX_SAMPLES`].
+pub(crate) fn checked_sample_count(duration_s: f64, dt_s: f64) -> Result<usize, ModelError> {
+    match sample_count(duration_s, dt_s) {
+        Some(n) if n <= MAX_SAMPLES => Ok(n),
+        _ => Err(ModelError::Error(format!(
+            "duration/synthesis_step: expected 4 to {MAX_SAMPLES} samples, found {duration_s} s / {dt_s} s"
+        ))),
+    }
 }
 
 /// Where the motion comes from.
@@ -167,17 +222,6 @@ impl Record {
     }
 }
 
-/// Ranges of the parameters (also checked on a restored state, [`crate::restore`]).
-pub const LIMITS: crate::restore::Limits = crate::restore::Limits {
-    lead_s: (-1e6, 1e6),
-    hs_m: (0.0, 30.0),
-    tp_s: (1.0, 40.0),
-    gamma: (1.0, 20.0),
-    duration_s: (1e-3, 1e7),
-    synthesis_step_s: (1e-4, 10.0),
-    max_samples: 1 << 24,
-};
-
 /// The FMU model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BargeMotion {
@@ -209,14 +253,44 @@ fn resolve(name: &str, file: &str, resource_dir: Option<&Path>) -> Result<PathBu
     }
 }
 
-fn finite_in(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, ModelError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(ModelError::Error(format!(
-            "{name}: expected {lo} <= {name} <= {hi} {unit}, found {v}"
-        )))
-    }
+/// The synthesis source of the (range-checked) settings: the sea state of the preset or of
+/// hs/tp/gamma, the seed, and the RAO table read from `rao_file`.
+fn synthesis(s: &Settings, resource_dir: Option<&Path>) -> Result<Source, ModelError> {
+    let (sea, seed) = match s.preset {
+        0 => {
+            let sea = SeaState {
+                hs_m: s.hs_m,
+                tp_s: s.tp_s,
+                gamma: s.gamma,
+            };
+            (sea, s.seed as i64 as u64)
+        }
+        i => {
+            let p = u32::try_from(i).ok().and_then(fig4_preset).ok_or_else(|| {
+                ModelError::Error(format!(
+                    "preset: expected 0 (custom) or 1..9 (Fig. 4), found {i}"
+                ))
+            })?;
+            let seed = if s.seed == 0 {
+                p.seed
+            } else {
+                s.seed as i64 as u64
+            };
+            (p.sea, seed)
+        }
+    };
+    checked_sample_count(s.duration_s, s.synthesis_step_s)?;
+    let rao_path = resolve("rao_file", &s.rao_file, resource_dir)?;
+    let rao =
+        RaoTable::from_csv(&rao_path).map_err(|e| ModelError::Error(format!("rao_file: {e}")))?;
+    Ok(Source::Synthesis {
+        rao,
+        sea,
+        seed,
+        duration_s: s.duration_s,
+        dt_s: s.synthesis_step_s,
+        rao_path,
+    })
 }
 
 impl BargeMotion {
@@ -232,102 +306,23 @@ impl BargeMotion {
 
     /// Read and check the parameters.
     pub fn read_config(values: &Values, resource_dir: Option<&Path>) -> Result<Config, ModelError> {
-        let lead_s = finite_in(
-            "lead",
-            values.real(vr::LEAD),
-            LIMITS.lead_s.0,
-            LIMITS.lead_s.1,
-            "s",
-        )?;
-        let source = match values.integer(vr::SOURCE) {
-            0 => {
-                let preset = values.integer(vr::PRESET);
-                let seed_param = values.integer(vr::SEED);
-                let (sea, seed) = match preset {
-                    0 => {
-                        let sea = SeaState {
-                            hs_m: finite_in(
-                                "hs",
-                                values.real(vr::HS),
-                                LIMITS.hs_m.0,
-                                LIMITS.hs_m.1,
-                                "m",
-                            )?,
-                            tp_s: finite_in(
-                                "tp",
-                                values.real(vr::TP),
-                                LIMITS.tp_s.0,
-                                LIMITS.tp_s.1,
-                                "s",
-                            )?,
-                            gamma: finite_in(
-                                "gamma",
-                                values.real(vr::GAMMA),
-                                LIMITS.gamma.0,
-                                LIMITS.gamma.1,
-                                "",
-                            )?,
-                        };
-                        (sea, seed_param as i64 as u64)
-                    }
-                    i => {
-                        let p = u32::try_from(i).ok().and_then(fig4_preset).ok_or_else(|| {
-                            ModelError::Error(format!(
-                                "preset: expected 0 (custom) or 1..9 (Fig. 4), found {i}"
-                            ))
-                        })?;
-                        let seed = if seed_param == 0 {
-                            p.seed
-                        } else {
-                            seed_param as i64 as u64
-                        };
-                        (p.sea, seed)
-                    }
-                };
-                let duration_s = finite_in(
-                    "duration",
-                    values.real(vr::DURATION),
-                    LIMITS.duration_s.0,
-                    LIMITS.duration_s.1,
-                    "s",
-                )?;
-                let dt_s = finite_in(
-                    "synthesis_step",
-                    values.real(vr::SYNTHESIS_STEP),
-                    LIMITS.synthesis_step_s.0,
-                    LIMITS.synthesis_step_s.1,
-                    "s",
-                )?;
-                match sample_count(duration_s, dt_s) {
-                    Some(n) if n <= LIMITS.max_samples => {}
-                    _ => {
-                        return Err(ModelError::Error(format!(
-                            "duration/synthesis_step: expected 4 to 16,777,216 samples, found {duration_s} s / {dt_s} s"
-                        )))
-                    }
-                }
-                let rao_path = resolve("rao_file", values.string(vr::RAO_FILE), resource_dir)?;
-                let rao = RaoTable::from_csv(&rao_path)
-                    .map_err(|e| ModelError::Error(format!("rao_file: {e}")))?;
-                Source::Synthesis {
-                    rao,
-                    sea,
-                    seed,
-                    duration_s,
-                    dt_s,
-                    rao_path,
-                }
-            }
+        let mut s = Settings::default();
+        fmi2_export::table::read(table(), values, &mut s)?;
+        let source = match s.source {
+            0 => synthesis(&s, resource_dir)?,
             1 => Source::Replay {
-                series_path: resolve("series_file", values.string(vr::SERIES_FILE), resource_dir)?,
+                series_path: resolve("series_file", &s.series_file, resource_dir)?,
             },
-            s => {
+            n => {
                 return Err(ModelError::Error(format!(
-                    "source: expected 0 (synthesis) or 1 (replay), found {s}"
+                    "source: expected 0 (synthesis) or 1 (replay), found {n}"
                 )))
             }
         };
-        Ok(Config { source, lead_s })
+        Ok(Config {
+            source,
+            lead_s: s.lead_s,
+        })
     }
 
     fn record(&mut self) -> Result<Arc<Record>, ModelError> {
@@ -373,108 +368,12 @@ impl BargeMotion {
 
 impl Model for BargeMotion {
     fn description() -> ModelDescription {
-        use Causality::{Output, Parameter};
-        use Variability::{Continuous, Fixed};
         let mut b = Builder::new(
             "barge_motion",
             "Salvage barge heave and pitch in head seas (Zhang et al. 2023, Sect. 2.3): JONSWAP synthesis through Capytaine RAOs, or CSV replay",
         );
         b.default_experiment(0.0, 2000.0, 0.1);
-        b.integer(vr::PRESET, "preset", Parameter, Fixed)
-            .start_int(5)
-            .min(0.0)
-            .max(9.0)
-            .describe("0 = custom sea state (hs, tp, gamma); 1..9 = Fig. 4: Tp 8/12/16 s x Hs 1/3/5 m, 5 = Hs 3 m / Tp 12 s (test set)");
-        b.real(vr::HS, "hs", Parameter, Fixed)
-            .unit("m")
-            .start(3.0)
-            .min(0.0)
-            .describe("Significant wave height (preset 0 only)");
-        b.real(vr::TP, "tp", Parameter, Fixed)
-            .unit("s")
-            .start(12.0)
-            .min(1.0)
-            .describe("JONSWAP peak period (preset 0 only)");
-        b.real(vr::GAMMA, "gamma", Parameter, Fixed)
-            .start(3.3)
-            .min(1.0)
-            .describe("JONSWAP peak enhancement factor (preset 0 only)");
-        b.integer(vr::SEED, "seed", Parameter, Fixed)
-            .start_int(0)
-            .describe(
-                "Phase seed (ChaCha8); with a preset, 0 = the preset's own seed (= its index)",
-            );
-        b.real(vr::DURATION, "duration", Parameter, Fixed)
-            .unit("s")
-            .start(2000.0)
-            .min(0.0)
-            .describe(
-                "Synthesised record length = its period (times beyond wrap); Sect. 2.3: 2000 s",
-            );
-        b.real(vr::SYNTHESIS_STEP, "synthesis_step", Parameter, Fixed)
-            .unit("s")
-            .start(0.1)
-            .min(0.0)
-            .describe("Synthesis grid; outputs are cubic-Hermite interpolated between grid points (Sect. 2.3: 0.1 s)");
-        b.integer(vr::SOURCE, "source", Parameter, Fixed)
-            .start_int(0)
-            .min(0.0)
-            .max(1.0)
-            .describe("0 = JONSWAP synthesis, 1 = replay series_file");
-        b.string(vr::SERIES_FILE, "series_file", Parameter, Fixed)
-            .start_str("")
-            .describe("CSV with columns time [s], heave [m], pitch [rad, positive raises +x] (optional wave [m]); relative to resources/ unless absolute");
-        b.string(vr::RAO_FILE, "rao_file", Parameter, Fixed)
-            .start_str("barge_rao.csv")
-            .describe("RAO table (Capytaine convention), relative to resources/ unless absolute");
-        b.real(vr::LEAD, "lead", Parameter, Fixed)
-            .unit("s")
-            .start(0.0)
-            .describe("Oracle shift tau: *_oracle = true motion at t + tau (positive = future, negative = lag)");
-        let outs: [(u32, &str, &str, &str); 7] = [
-            (
-                vr::HEAVE,
-                "heave",
-                "m",
-                "Barge heave at the CoG, positive up",
-            ),
-            (
-                vr::PITCH,
-                "pitch",
-                "rad",
-                "Barge pitch, paper Eq. 3 convention (positive raises the +x end)",
-            ),
-            (vr::HEAVE_RATE, "heave_rate", "m/s", "d(heave)/dt"),
-            (vr::PITCH_RATE, "pitch_rate", "rad/s", "d(pitch)/dt"),
-            (
-                vr::HEAVE_ORACLE,
-                "heave_oracle",
-                "m",
-                "True heave at t + lead",
-            ),
-            (
-                vr::PITCH_ORACLE,
-                "pitch_oracle",
-                "rad",
-                "True pitch at t + lead",
-            ),
-            (
-                vr::WAVE,
-                "wave",
-                "m",
-                "Incident wave elevation at the barge centre (0 in replay without a wave column)",
-            ),
-        ];
-        for (r, n, u, d) in outs {
-            let v = b
-                .real(r, n, Output, Continuous)
-                .unit(u)
-                .depends_on(&[])
-                .describe(d);
-            if u.starts_with("rad") {
-                v.display_unit(if u == "rad" { "deg" } else { "deg/s" });
-            }
-        }
+        fmi2_export::table::describe(&mut b, table());
         b.finish()
     }
 

@@ -1,41 +1,34 @@
 //! Checks of a restored (deserialised) `barge_motion` state: the configuration inside it went
 //! through [`BargeMotion::read_config`] once, in whichever process wrote it; a state read back
 //! from bytes must pass the same bounds again before anything is built from it, since a
-//! changed `synthesis_step` alone asks for an arbitrarily large record.
+//! changed `synthesis_step` alone asks for an arbitrarily large record. The bounds are those
+//! declared in the variable table (`fmu::table()`), checked by the same function that checks the
+//! parameters.
 
-use crate::fmu::{BargeMotion, Config, Source, LIMITS};
+use crate::fmu::{checked_sample_count, table, vr, BargeMotion, Config, Source};
 use fmi2_export::ModelError;
-use seakeeping::synth::sample_count;
+use modeldesc::VarType;
 
-/// Ranges of the configuration, shared by `read_config` and the restore checks:
-/// (name, min, max, unit).
-#[derive(Debug, Clone, Copy)]
-pub struct Limits {
-    pub lead_s: (f64, f64),
-    pub hs_m: (f64, f64),
-    pub tp_s: (f64, f64),
-    pub gamma: (f64, f64),
-    pub duration_s: (f64, f64),
-    pub synthesis_step_s: (f64, f64),
-    /// Most samples of a synthesised record.
-    pub max_samples: usize,
+/// A message of the restore checks.
+fn restored(e: ModelError) -> ModelError {
+    ModelError::Error(format!("restored state: {e}"))
 }
 
-fn within(name: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(ModelError::Error(format!(
-            "restored state: {name}: expected {lo} <= {name} <= {hi} {unit}, found {v}"
-        )))
-    }
+/// `x` checked against the declared range of the Real parameter with value reference `vr`.
+fn within(vr: u32, x: f64) -> Result<(), ModelError> {
+    let var = table()
+        .iter()
+        .find(|v| v.ty == VarType::Real && v.vr == vr)
+        .ok_or_else(|| restored(ModelError::Error(format!("no Real parameter {vr}"))))?;
+    fmi2_export::table::checked(var, 0, x)
+        .map(|_| ())
+        .map_err(restored)
 }
 
 impl Config {
     /// The bounds `read_config` applies, checked on a configuration from anywhere.
     pub fn check(&self) -> Result<(), ModelError> {
-        let l = LIMITS;
-        within("lead", self.lead_s, l.lead_s, "s")?;
+        within(vr::LEAD, self.lead_s)?;
         match &self.source {
             Source::Synthesis {
                 sea,
@@ -44,20 +37,12 @@ impl Config {
                 rao,
                 ..
             } => {
-                within("hs", sea.hs_m, l.hs_m, "m")?;
-                within("tp", sea.tp_s, l.tp_s, "s")?;
-                within("gamma", sea.gamma, l.gamma, "")?;
-                within("duration", *duration_s, l.duration_s, "s")?;
-                within("synthesis_step", *dt_s, l.synthesis_step_s, "s")?;
-                match sample_count(*duration_s, *dt_s) {
-                    Some(n) if n <= l.max_samples => {}
-                    _ => {
-                        return Err(ModelError::Error(format!(
-                            "restored state: duration/synthesis_step: expected 4 to {} samples, found {duration_s} s / {dt_s} s",
-                            l.max_samples
-                        )))
-                    }
-                }
+                within(vr::HS, sea.hs_m)?;
+                within(vr::TP, sea.tp_s)?;
+                within(vr::GAMMA, sea.gamma)?;
+                within(vr::DURATION, *duration_s)?;
+                within(vr::SYNTHESIS_STEP, *dt_s)?;
+                checked_sample_count(*duration_s, *dt_s).map_err(restored)?;
                 rao.check()
                     .map_err(|e| ModelError::Error(format!("restored state: {e}")))?;
             }

@@ -7,33 +7,72 @@
 
 use crate::sensor::{Estimator, Sensor, SensorParams};
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};
 
-/// Value references (dense from 0 per type).
-pub mod vr {
-    pub const HEAVE: u32 = 0;
-    pub const PITCH: u32 = 1;
-    pub const NOISE_HEAVE: u32 = 2;
-    pub const NOISE_PITCH: u32 = 3;
-    pub const SAMPLE_PERIOD: u32 = 4;
-    pub const OMEGA_N: u32 = 5;
-    pub const WAVE_OMEGA: u32 = 6;
-    pub const KALMAN_HEAVE_STD: u32 = 7;
-    pub const KALMAN_PITCH_STD: u32 = 8;
-    pub const HEAVE_TRUE: u32 = 9;
-    pub const PITCH_TRUE: u32 = 10;
-    pub const HEAVE_NOISY: u32 = 11;
-    pub const PITCH_NOISY: u32 = 12;
-    pub const HEAVE_LOWPASS: u32 = 13;
-    pub const PITCH_LOWPASS: u32 = 14;
-    pub const HEAVE_KALMAN: u32 = 15;
-    pub const PITCH_KALMAN: u32 = 16;
-    pub const HEAVE_FILTERED: u32 = 17;
-    pub const PITCH_FILTERED: u32 = 18;
-    // Integer
-    pub const SEED: u32 = 0;
-    pub const ESTIMATOR: u32 = 1;
+/// The parameters as the variable table reads them (ranges checked there): the sensor's
+/// parameters, with the seed and the estimator as the FMI Integers they arrive as.
+struct Settings {
+    params: SensorParams,
+    seed: i32,
+    estimator: i32,
+}
+
+fmi2_export::variables! {
+    fn table() -> [Settings];
+    Real HEAVE: Input Continuous "heave" .unit("m").start(0.0).describe("True barge heave");
+    Real PITCH: Input Continuous "pitch" .unit("rad").display_unit("deg").start(0.0)
+        .describe("True barge pitch (paper convention)");
+    Real NOISE_HEAVE: Parameter Fixed "noise_heave" .unit("m").start(0.063).range(0.0, 100.0)
+        .bind_f64(|s| { let [heave, _] = &mut s.params.noise_std; heave })
+        .describe("Std of white Gaussian heave noise per sample (0 = off); default 0.2 x heave std at Hs 3/Tp 12 (a choice: the paper gives no level)");
+    Real NOISE_PITCH: Parameter Fixed "noise_pitch" .unit("rad").display_unit("deg").start(2.39e-3)
+        .range(0.0, 1.0)
+        .bind_f64(|s| { let [_, pitch] = &mut s.params.noise_std; pitch })
+        .describe("Std of white Gaussian pitch noise per sample (0 = off); default 0.137 deg = 0.2 x pitch std (a choice: the paper gives no level)");
+    Integer SEED: Parameter Fixed "seed" .start(1).bind_i32(|s| &mut s.seed)
+        .describe("Noise seed (ChaCha8, counter-based per sample)");
+    Real SAMPLE_PERIOD: Parameter Fixed "sample_period" .unit("s").start(0.1).range(1e-4, 10.0)
+        .bind_f64(|s| &mut s.params.sample_period_s)
+        .describe("Sensor sample period: noise drawn and filters updated at t0 + k*sample_period whatever the communication step");
+    Real OMEGA_N: Parameter Fixed "omega_n" .unit("rad/s").start(0.8).range(1e-3, 1e3)
+        .bind_f64(|s| &mut s.params.omega_n)
+        .describe("Eq. 21 cut-off frequency (Sect. 4.3: 0.8)");
+    Integer ESTIMATOR: Parameter Fixed "estimator" .start(0).range(0.0, 1.0)
+        .bind_i32(|s| &mut s.estimator)
+        .describe("*_filtered shows: 0 = Eq. 21 low-pass, 1 = Kalman wave-model observer");
+    Real WAVE_OMEGA: Parameter Fixed "wave_omega" .unit("rad/s")
+        .start(2.0 * std::f64::consts::PI / 12.0).range(0.05, 10.0)
+        .bind_f64(|s| &mut s.params.wave_omega)
+        .describe("Kalman model peak frequency (modes at 0.7, 1.0, 1.4 x wave_omega)");
+    Real KALMAN_HEAVE_STD: Parameter Fixed "kalman_heave_std" .unit("m").start(0.314)
+        .range(1e-6, 100.0)
+        .bind_f64(|s| { let [heave, _] = &mut s.params.signal_std; heave })
+        .describe("Expected heave std for the Kalman process noise (default: Hs 3/Tp 12 record)");
+    Real KALMAN_PITCH_STD: Parameter Fixed "kalman_pitch_std" .unit("rad").display_unit("deg")
+        .start(0.01194).range(1e-8, 1.0)
+        .bind_f64(|s| { let [_, pitch] = &mut s.params.signal_std; pitch })
+        .describe("Expected pitch std for the Kalman process noise (default 0.684 deg, Hs 3/Tp 12)");
+    Real HEAVE_TRUE: Output Continuous "heave_true" .unit("m").depends_on(&["heave"])
+        .describe("Input heave passed through");
+    Real PITCH_TRUE: Output Continuous "pitch_true" .unit("rad").display_unit("deg")
+        .depends_on(&["pitch"]).describe("Input pitch passed through");
+    Real HEAVE_NOISY: Output Discrete "heave_noisy" .unit("m").depends_on(&[])
+        .describe("Measured heave (true + noise), held between samples");
+    Real PITCH_NOISY: Output Discrete "pitch_noisy" .unit("rad").display_unit("deg")
+        .depends_on(&[]).describe("Measured pitch (true + noise), held between samples");
+    Real HEAVE_LOWPASS: Output Continuous "heave_lowpass" .unit("m").depends_on(&[])
+        .describe("Eq. 21 low-pass of the measured heave");
+    Real PITCH_LOWPASS: Output Continuous "pitch_lowpass" .unit("rad").display_unit("deg")
+        .depends_on(&[]).describe("Eq. 21 low-pass of the measured pitch");
+    Real HEAVE_KALMAN: Output Continuous "heave_kalman" .unit("m").depends_on(&[])
+        .describe("Kalman wave-model estimate of heave");
+    Real PITCH_KALMAN: Output Continuous "pitch_kalman" .unit("rad").display_unit("deg")
+        .depends_on(&[]).describe("Kalman wave-model estimate of pitch");
+    Real HEAVE_FILTERED: Output Continuous "heave_filtered" .unit("m").depends_on(&[])
+        .describe("Selected estimator's heave");
+    Real PITCH_FILTERED: Output Continuous "pitch_filtered" .unit("rad").display_unit("deg")
+        .depends_on(&[]).describe("Selected estimator's pitch");
 }
 
 /// Most samples one communication step may take (guards against absurd h/T).
@@ -46,20 +85,16 @@ pub struct SensorFilter {
     pub sensor: Option<Sensor>,
 }
 
-fn check(name: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, ModelError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(ModelError::Error(format!(
-            "{name}: expected {lo} <= {name} <= {hi} {unit}, found {v}"
-        )))
-    }
-}
-
 impl SensorFilter {
     /// Read and check the parameters.
     pub fn read_params(values: &Values) -> Result<SensorParams, ModelError> {
-        let estimator = match values.integer(vr::ESTIMATOR) {
+        let mut s = Settings {
+            params: SensorParams::defaults(),
+            seed: 0,
+            estimator: 0,
+        };
+        fmi2_export::table::read(table(), values, &mut s)?;
+        let estimator = match s.estimator {
             0 => Estimator::LowPass,
             1 => Estimator::Kalman,
             e => {
@@ -69,43 +104,9 @@ impl SensorFilter {
             }
         };
         Ok(SensorParams {
-            noise_std: [
-                check("noise_heave", values.real(vr::NOISE_HEAVE), 0.0, 100.0, "m")?,
-                check("noise_pitch", values.real(vr::NOISE_PITCH), 0.0, 1.0, "rad")?,
-            ],
-            signal_std: [
-                check(
-                    "kalman_heave_std",
-                    values.real(vr::KALMAN_HEAVE_STD),
-                    1e-6,
-                    100.0,
-                    "m",
-                )?,
-                check(
-                    "kalman_pitch_std",
-                    values.real(vr::KALMAN_PITCH_STD),
-                    1e-8,
-                    1.0,
-                    "rad",
-                )?,
-            ],
-            seed: values.integer(vr::SEED) as i64 as u64,
-            sample_period_s: check(
-                "sample_period",
-                values.real(vr::SAMPLE_PERIOD),
-                1e-4,
-                10.0,
-                "s",
-            )?,
-            omega_n: check("omega_n", values.real(vr::OMEGA_N), 1e-3, 1e3, "rad/s")?,
-            wave_omega: check(
-                "wave_omega",
-                values.real(vr::WAVE_OMEGA),
-                0.05,
-                10.0,
-                "rad/s",
-            )?,
+            seed: s.seed as i64 as u64,
             estimator,
+            ..s.params
         })
     }
 
@@ -139,135 +140,12 @@ impl SensorFilter {
 
 impl Model for SensorFilter {
     fn description() -> ModelDescription {
-        use Causality::{Input, Output, Parameter};
-        use Variability::{Continuous, Discrete, Fixed};
         let mut b = Builder::new(
             "sensor_filter",
             "Barge motion sensor: white measurement noise sampled at sample_period, the Eq. 21 low-pass (Zhang et al. 2023, Sect. 4.3) and a Kalman wave-model observer",
         );
         b.default_experiment(0.0, 2000.0, 0.1);
-        b.real(vr::HEAVE, "heave", Input, Continuous)
-            .unit("m")
-            .start(0.0)
-            .describe("True barge heave");
-        b.real(vr::PITCH, "pitch", Input, Continuous)
-            .unit("rad")
-            .display_unit("deg")
-            .start(0.0)
-            .describe("True barge pitch (paper convention)");
-        b.real(vr::NOISE_HEAVE, "noise_heave", Parameter, Fixed)
-            .unit("m")
-            .start(0.063)
-            .min(0.0)
-            .describe("Std of white Gaussian heave noise per sample (0 = off); default 0.2 x heave std at Hs 3/Tp 12 (a choice: the paper gives no level)");
-        b.real(vr::NOISE_PITCH, "noise_pitch", Parameter, Fixed)
-            .unit("rad")
-            .display_unit("deg")
-            .start(2.39e-3)
-            .min(0.0)
-            .describe("Std of white Gaussian pitch noise per sample (0 = off); default 0.137 deg = 0.2 x pitch std (a choice: the paper gives no level)");
-        b.integer(vr::SEED, "seed", Parameter, Fixed)
-            .start_int(1)
-            .describe("Noise seed (ChaCha8, counter-based per sample)");
-        b.real(vr::SAMPLE_PERIOD, "sample_period", Parameter, Fixed)
-            .unit("s")
-            .start(0.1)
-            .min(0.0)
-            .describe("Sensor sample period: noise drawn and filters updated at t0 + k*sample_period whatever the communication step");
-        b.real(vr::OMEGA_N, "omega_n", Parameter, Fixed)
-            .unit("rad/s")
-            .start(0.8)
-            .min(0.0)
-            .describe("Eq. 21 cut-off frequency (Sect. 4.3: 0.8)");
-        b.integer(vr::ESTIMATOR, "estimator", Parameter, Fixed)
-            .start_int(0)
-            .min(0.0)
-            .max(1.0)
-            .describe("*_filtered shows: 0 = Eq. 21 low-pass, 1 = Kalman wave-model observer");
-        b.real(vr::WAVE_OMEGA, "wave_omega", Parameter, Fixed)
-            .unit("rad/s")
-            .start(2.0 * std::f64::consts::PI / 12.0)
-            .min(0.0)
-            .describe("Kalman model peak frequency (modes at 0.7, 1.0, 1.4 x wave_omega)");
-        b.real(vr::KALMAN_HEAVE_STD, "kalman_heave_std", Parameter, Fixed)
-            .unit("m")
-            .start(0.314)
-            .min(0.0)
-            .describe(
-                "Expected heave std for the Kalman process noise (default: Hs 3/Tp 12 record)",
-            );
-        b.real(vr::KALMAN_PITCH_STD, "kalman_pitch_std", Parameter, Fixed)
-            .unit("rad")
-            .display_unit("deg")
-            .start(0.01194)
-            .min(0.0)
-            .describe(
-                "Expected pitch std for the Kalman process noise (default 0.684 deg, Hs 3/Tp 12)",
-            );
-        b.real(vr::HEAVE_TRUE, "heave_true", Output, Continuous)
-            .unit("m")
-            .depends_on(&["heave"])
-            .describe("Input heave passed through");
-        b.real(vr::PITCH_TRUE, "pitch_true", Output, Continuous)
-            .unit("rad")
-            .display_unit("deg")
-            .depends_on(&["pitch"])
-            .describe("Input pitch passed through");
-        let outs: [(u32, &str, &str); 8] = [
-            (
-                vr::HEAVE_NOISY,
-                "heave_noisy",
-                "Measured heave (true + noise), held between samples",
-            ),
-            (
-                vr::PITCH_NOISY,
-                "pitch_noisy",
-                "Measured pitch (true + noise), held between samples",
-            ),
-            (
-                vr::HEAVE_LOWPASS,
-                "heave_lowpass",
-                "Eq. 21 low-pass of the measured heave",
-            ),
-            (
-                vr::PITCH_LOWPASS,
-                "pitch_lowpass",
-                "Eq. 21 low-pass of the measured pitch",
-            ),
-            (
-                vr::HEAVE_KALMAN,
-                "heave_kalman",
-                "Kalman wave-model estimate of heave",
-            ),
-            (
-                vr::PITCH_KALMAN,
-                "pitch_kalman",
-                "Kalman wave-model estimate of pitch",
-            ),
-            (
-                vr::HEAVE_FILTERED,
-                "heave_filtered",
-                "Selected estimator's heave",
-            ),
-            (
-                vr::PITCH_FILTERED,
-                "pitch_filtered",
-                "Selected estimator's pitch",
-            ),
-        ];
-        for (r, n, d) in outs {
-            let var = if n.ends_with("noisy") {
-                Discrete
-            } else {
-                Continuous
-            };
-            let v = b.real(r, n, Output, var).depends_on(&[]).describe(d);
-            if n.starts_with("heave") {
-                v.unit("m");
-            } else {
-                v.unit("rad").display_unit("deg");
-            }
-        }
+        fmi2_export::table::describe(&mut b, table());
         b.finish()
     }
 
