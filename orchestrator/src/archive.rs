@@ -154,6 +154,40 @@ impl Drop for Extracted {
     }
 }
 
+/// Why an archive could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// Not readable, or not a regular file (a FIFO would block the open).
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// Not a zip file.
+    #[error("{0}")]
+    Zip(#[from] zip::result::ZipError),
+}
+
+/// Open the archive at `path` for reading: a regular file only (a FIFO would block the open).
+pub fn open(path: &Path) -> Result<zip::ZipArchive<std::io::BufReader<std::fs::File>>, OpenError> {
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(OpenError::Io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        )));
+    }
+    let f = std::fs::File::open(path)?;
+    Ok(zip::ZipArchive::new(std::io::BufReader::new(f))?)
+}
+
+/// Refuse an archive of more than [`ArchiveLimits::max_entries`] members.
+pub fn check_entries(members: usize, limits: &ArchiveLimits) -> Result<(), String> {
+    if members > limits.max_entries {
+        return Err(format!(
+            "{} members, at most {} accepted (sahc-master --archive-limits entries=N raises the limit)",
+            members, limits.max_entries
+        ));
+    }
+    Ok(())
+}
+
 /// Unpack `zip` into a new directory (`prefix` + random) below the scratch directory, within
 /// `limits`. On error nothing is left behind. Messages name the member (the caller names the
 /// archive).
@@ -162,13 +196,7 @@ pub fn extract<R: Read + Seek>(
     prefix: &str,
     limits: &ArchiveLimits,
 ) -> Result<Extracted, String> {
-    if zip.len() > limits.max_entries {
-        return Err(format!(
-            "{} members, at most {} accepted (sahc-master --archive-limits entries=N raises the limit)",
-            zip.len(),
-            limits.max_entries
-        ));
-    }
+    check_entries(zip.len(), limits)?;
     let dir = crate::scratch::subdir(prefix)
         .map_err(|e| format!("cannot create a private unpack directory: {e}"))?;
     let mut out = Extracted {
@@ -176,6 +204,37 @@ pub fn extract<R: Read + Seek>(
         bytes: 0,
     };
     let root = out.path().to_path_buf();
+    unpack_members(zip, &root, limits, &mut out.bytes)?;
+    Ok(out)
+}
+
+/// Unpack `zip` into the existing directory `dir`, which the caller owns, with the same
+/// guards and limits as [`extract`]; the number of bytes written. On error, what was written
+/// stays in `dir`. The bytes count towards [`ArchiveLimits::max_live_bytes`] only while
+/// unpacking.
+pub fn extract_to<R: Read + Seek>(
+    zip: &mut zip::ZipArchive<R>,
+    dir: &Path,
+    limits: &ArchiveLimits,
+) -> Result<u64, String> {
+    check_entries(zip.len(), limits)?;
+    // counts the bytes as live until it is dropped, on success and on error
+    let mut counted = Extracted {
+        dir: None,
+        bytes: 0,
+    };
+    unpack_members(zip, dir, limits, &mut counted.bytes)?;
+    Ok(counted.bytes)
+}
+
+/// Write every member of `zip` below `dir`, adding the bytes written to `bytes` and to the
+/// live count as they are written.
+fn unpack_members<R: Read + Seek>(
+    zip: &mut zip::ZipArchive<R>,
+    dir: &Path,
+    limits: &ArchiveLimits,
+    bytes: &mut u64,
+) -> Result<(), String> {
     for i in 0..zip.len() {
         let mut m = zip.by_index(i).map_err(|e| format!("member #{i}: {e}"))?;
         let name = m.name().to_string();
@@ -187,7 +246,7 @@ pub fn extract<R: Read + Seek>(
         {
             return Err(format!("member {name:?}: symbolic links are not accepted"));
         }
-        let dest = root.join(rel);
+        let dest = dir.join(rel);
         let ioe =
             |e: std::io::Error| format!("member {name:?}: cannot write {}: {e}", dest.display());
         if m.is_dir() {
@@ -197,53 +256,66 @@ pub fn extract<R: Read + Seek>(
         if let Some(p) = dest.parent() {
             std::fs::create_dir_all(p).map_err(ioe)?;
         }
-        let left_archive = limits.max_bytes - out.bytes.min(limits.max_bytes);
-        let left_live = limits
-            .max_live_bytes
-            .saturating_sub(LIVE.load(Ordering::Relaxed));
-        let by_ratio = limits
-            .max_ratio
-            .saturating_mul(m.compressed_size().max(1))
-            .max(RATIO_MIN_BYTES);
-        let bound = left_archive.min(left_live).min(by_ratio);
-        let mut w = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&dest)
-            .map_err(|e| {
-                if e.kind() == std::io::ErrorKind::AlreadyExists {
-                    format!("member {name:?} is given twice")
-                } else {
-                    ioe(e)
-                }
-            })?;
-        let written = std::io::copy(&mut (&mut m).take(bound.saturating_add(1)), &mut w)
-            .map_err(|e| format!("member {name:?}: {e}"))?;
-        w.flush().map_err(ioe)?;
-        out.bytes += written.min(bound);
-        LIVE.fetch_add(written.min(bound), Ordering::Relaxed);
-        if written > bound {
-            return Err(if bound == by_ratio {
-                format!(
-                    "member {name:?}: inflates {}:1 or more (compressed {} bytes), at most {}:1 accepted (--archive-limits ratio=N raises the limit)",
-                    limits.max_ratio,
-                    m.compressed_size(),
-                    limits.max_ratio
-                )
-            } else if bound == left_archive {
-                format!(
-                    "member {name:?}: the archive unpacks to more than {} bytes (--archive-limits bytes=N raises the limit)",
-                    limits.max_bytes
-                )
-            } else {
-                format!(
-                    "member {name:?}: the archives unpacked at one time would hold more than {} bytes (--archive-limits live=N raises the limit)",
-                    limits.max_live_bytes
-                )
-            });
-        }
+        write_member(&mut m, &name, &dest, limits, bytes)?;
     }
-    Ok(out)
+    Ok(())
+}
+
+/// Copy one file member to `dest` (a new file), at most as many bytes as the limits leave.
+fn write_member<R: Read>(
+    m: &mut zip::read::ZipFile<'_, R>,
+    name: &str,
+    dest: &Path,
+    limits: &ArchiveLimits,
+    bytes: &mut u64,
+) -> Result<(), String> {
+    let ioe = |e: std::io::Error| format!("member {name:?}: cannot write {}: {e}", dest.display());
+    let left_archive = limits.max_bytes - (*bytes).min(limits.max_bytes);
+    let left_live = limits
+        .max_live_bytes
+        .saturating_sub(LIVE.load(Ordering::Relaxed));
+    let by_ratio = limits
+        .max_ratio
+        .saturating_mul(m.compressed_size().max(1))
+        .max(RATIO_MIN_BYTES);
+    let bound = left_archive.min(left_live).min(by_ratio);
+    let mut w = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(dest)
+        .map_err(|e| {
+            if e.kind() == std::io::ErrorKind::AlreadyExists {
+                format!("member {name:?} is given twice")
+            } else {
+                ioe(e)
+            }
+        })?;
+    let written = std::io::copy(&mut (&mut *m).take(bound.saturating_add(1)), &mut w)
+        .map_err(|e| format!("member {name:?}: {e}"))?;
+    w.flush().map_err(ioe)?;
+    *bytes += written.min(bound);
+    LIVE.fetch_add(written.min(bound), Ordering::Relaxed);
+    if written <= bound {
+        return Ok(());
+    }
+    Err(if bound == by_ratio {
+        format!(
+            "member {name:?}: inflates {}:1 or more (compressed {} bytes), at most {}:1 accepted (--archive-limits ratio=N raises the limit)",
+            limits.max_ratio,
+            m.compressed_size(),
+            limits.max_ratio
+        )
+    } else if bound == left_archive {
+        format!(
+            "member {name:?}: the archive unpacks to more than {} bytes (--archive-limits bytes=N raises the limit)",
+            limits.max_bytes
+        )
+    } else {
+        format!(
+            "member {name:?}: the archives unpacked at one time would hold more than {} bytes (--archive-limits live=N raises the limit)",
+            limits.max_live_bytes
+        )
+    })
 }
 
 #[cfg(test)]
