@@ -58,6 +58,7 @@ pub struct SystemStructure {
     pub algorithm: Option<String>,
 }
 
+mod attr;
 pub mod check;
 mod error;
 pub mod osp;
@@ -196,32 +197,6 @@ pub fn load_with(path: impl AsRef<Path>, opts: &LoadOptions) -> Result<Loaded, S
         _ => Err(SystemError::UnknownFormat {
             file: path.display().to_string(),
         }),
-    }
-}
-
-/// Parse a number as XML Schema `xs:double` (`INF`, `-INF`, `NaN` included).
-pub(crate) fn parse_double(s: &str) -> Option<f64> {
-    match s.trim() {
-        "INF" | "+INF" => Some(f64::INFINITY),
-        "-INF" => Some(f64::NEG_INFINITY),
-        "NaN" => Some(f64::NAN),
-        t if t.is_empty()
-            || t.eq_ignore_ascii_case("inf")
-            || t.eq_ignore_ascii_case("infinity")
-            || t.eq_ignore_ascii_case("nan") =>
-        {
-            None
-        }
-        t => t.parse().ok(),
-    }
-}
-
-/// Parse `xs:boolean`.
-pub(crate) fn parse_bool(s: &str) -> Option<bool> {
-    match s.trim() {
-        "true" | "1" => Some(true),
-        "false" | "0" => Some(false),
-        _ => None,
     }
 }
 

@@ -18,20 +18,16 @@
 
 use std::path::{Path, PathBuf};
 
+use super::attr::{loc, parse_double, req, typed_value};
 use super::error::SystemError;
 use super::xml::{self, Element};
 use super::{
-    find_fmu, parse_bool, parse_double, resolve_source, Component, Connection, Detail, Endpoint,
-    LoadOptions, Loaded, Loc, SystemStructure, Value,
+    find_fmu, resolve_source, Component, Connection, Detail, Endpoint, LoadOptions, Loaded,
+    SystemStructure, Value,
 };
 
 /// Namespace of `OspSystemStructure.xml`.
 pub const NS_OSP: &str = "http://opensimulationplatform.com/MSMI/OSPSystemStructure";
-
-fn req<'a>(file: &str, el: &'a Element, name: &str) -> Result<&'a str, SystemError> {
-    el.attr(name)
-        .ok_or_else(|| SystemError::schema(file, el, format!("missing attribute {name}")))
-}
 
 fn text_f64(file: &str, el: &Element) -> Result<f64, SystemError> {
     parse_double(&el.text).ok_or_else(|| {
@@ -52,27 +48,7 @@ fn initial_value(file: &str, sim: &str, iv: &Element) -> Result<(String, Value),
             format!("{sim}.{var}: expected <Real|Integer|Boolean|String value> inside"),
         ));
     };
-    let raw = req(file, v, "value")?;
-    let bad = |what: &str| {
-        SystemError::schema(
-            file,
-            v,
-            format!("{sim}.{var}: expected {what}, found value=\"{raw}\""),
-        )
-    };
-    let value = match v.name.as_str() {
-        "Real" => Value::Real(parse_double(raw).ok_or_else(|| bad("a number (xs:double)"))?),
-        "Integer" => Value::Integer(raw.trim().parse().map_err(|_| bad("a 32-bit integer"))?),
-        "Boolean" => Value::Boolean(parse_bool(raw).ok_or_else(|| bad("true or false"))?),
-        "String" => Value::String(raw.to_string()),
-        other => {
-            return Err(SystemError::schema(
-                file,
-                v,
-                format!("{sim}.{var}: <{other}>: expected Real, Integer, Boolean or String"),
-            ))
-        }
-    };
+    let value = typed_value(file, v, &format!("{sim}.{var}"))?;
     Ok((var.to_string(), value))
 }
 
@@ -162,10 +138,7 @@ pub fn parse(
             format!("version=\"{version}\": expected 0.1"),
         ));
     }
-    let loc = |el: &Element| Loc {
-        file: file.to_string(),
-        line: el.line,
-    };
+    let loc = |el: &Element| loc(file, el);
     let mut detail = Detail {
         file: file.to_string(),
         ..Detail::default()
