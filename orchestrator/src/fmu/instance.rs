@@ -45,14 +45,7 @@ impl FmuSlave {
         let guid = CString::new(lib.md.guid.clone()).unwrap_or_default();
         let res = CString::new(file_uri(&lib.root.join("resources"))).unwrap_or_default();
         let sink = Box::new(LogSink::new(instance, log.writer.clone()));
-        let mut cats = Vec::with_capacity(log.categories.len());
-        for c in &log.categories {
-            cats.push(CString::new(c.as_str()).map_err(|_| FmuError::Instantiate {
-                file: lib.source.clone(),
-                instance: instance.into(),
-                messages: vec![format!("log category {c:?} contains a NUL byte")],
-            })?);
-        }
+        let cats = category_strings(&lib, instance, &log.categories)?;
         let logging_on = log.enabled && cats.is_empty();
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(sahc_master_fmi2_logger),
@@ -248,6 +241,24 @@ impl FmuSlave {
             reason: format!("{} does not export {what}", self.lib.source.display()),
         }
     }
+}
+
+/// The log categories as C strings (none may contain a NUL byte).
+fn category_strings(
+    lib: &FmuLibrary,
+    instance: &str,
+    categories: &[String],
+) -> Result<Vec<CString>, FmuError> {
+    categories
+        .iter()
+        .map(|c| {
+            CString::new(c.as_str()).map_err(|_| FmuError::Instantiate {
+                file: lib.source.clone(),
+                instance: instance.into(),
+                messages: vec![format!("log category {c:?} contains a NUL byte")],
+            })
+        })
+        .collect()
 }
 
 /// The claim on a `canBeInstantiatedOnlyOncePerProcess` FMU, `None` for others.

@@ -138,29 +138,68 @@ pub fn parse(
             format!("version=\"{version}\": expected 0.1"),
         ));
     }
-    let loc = |el: &Element| loc(file, el);
     let mut detail = Detail {
         file: file.to_string(),
         ..Detail::default()
     };
-    let (mut start_time, mut stop_time, mut base_step, mut algorithm) = (None, None, None, None);
-    let mut components = Vec::new();
-    let mut connections = Vec::new();
-
     // Times first: decimations need the base step wherever it stands.
+    let times = times(file, &root)?;
+    let mut components = Vec::new();
+    for sims in root.children_named(NS_OSP, "Simulators") {
+        for sim in &sims.children {
+            components.push(simulator(
+                file,
+                sim,
+                dir,
+                opts,
+                times.base_step,
+                &mut detail,
+            )?);
+        }
+    }
+    let mut connections = Vec::new();
+    for conns in root.children_named(NS_OSP, "Connections") {
+        for c in &conns.children {
+            connections.push(connection(file, c, &mut detail)?);
+        }
+    }
+    let system = SystemStructure {
+        source,
+        components,
+        connections,
+        base_step: times.base_step,
+        start_time: times.start_time,
+        stop_time: times.stop_time,
+        algorithm: times.algorithm,
+    };
+    Ok(Loaded { system, detail })
+}
+
+/// What the root's `StartTime`, `EndTime`, `BaseStepSize` and `Algorithm` say.
+#[derive(Default)]
+struct Times {
+    start_time: Option<f64>,
+    stop_time: Option<f64>,
+    base_step: Option<f64>,
+    algorithm: Option<String>,
+}
+
+/// Read the root's time and algorithm elements, refusing elements this reader does not know.
+fn times(file: &str, root: &Element) -> Result<Times, SystemError> {
+    let mut t = Times::default();
     for el in &root.children {
         match (el.ns == NS_OSP, el.name.as_str()) {
-            (true, "StartTime") => start_time = Some(text_f64(file, el)?),
-            (true, "EndTime") => stop_time = Some(text_f64(file, el)?),
+            (true, "StartTime") => t.start_time = Some(text_f64(file, el)?),
+            (true, "EndTime") => t.stop_time = Some(text_f64(file, el)?),
             (true, "BaseStepSize") => {
                 let h = text_f64(file, el)?;
                 if !(h.is_finite() && h > 0.0) {
                     return Err(SystemError::schema(file, el, format!("expected a positive step in s, found {h}")));
                 }
-                base_step = Some(h);
+                t.base_step = Some(h);
             }
             (true, "Algorithm") => {
-                algorithm = Some(if el.text == "fixedStep" { "jacobi".to_string() } else { el.text.clone() })
+                t.algorithm = Some(if el.text == "fixedStep" { "jacobi".to_string() } else { el.text.clone() })
             }
             (true, "Simulators" | "Connections") => {}
             (true, other) => {
@@ -173,104 +212,101 @@ pub fn parse(
             (false, _) => {}
         }
     }
+    Ok(t)
+}
 
-    for sims in root.children_named(NS_OSP, "Simulators") {
-        for sim in &sims.children {
-            if !sim.is(NS_OSP, "Simulator") {
-                return Err(SystemError::schema(file, sim, "expected <Simulator>"));
-            }
-            let name = req(file, sim, "name")?;
-            let src = req(file, sim, "source")?;
-            let fmu = match find_fmu(dir, src, opts) {
-                Some(p) => p,
-                None if !opts.require_fmus => super::absolute(&resolve_source(dir, src)),
-                None => {
-                    return Err(SystemError::MissingFmu {
-                        file: file.to_string(),
-                        line: sim.line,
-                        instance: name.to_string(),
-                        source_attr: src.to_string(),
-                        path: resolve_source(dir, src),
-                        searched: opts.fmu_dirs.clone(),
-                    })
-                }
-            };
-            let decimation = decimation(file, sim, name, base_step)?;
-            let mut parameters = Vec::new();
-            for ivs in sim.children_named(NS_OSP, "InitialValues") {
-                for iv in &ivs.children {
-                    if !iv.is(NS_OSP, "InitialValue") {
-                        return Err(SystemError::schema(
-                            file,
-                            iv,
-                            "expected <InitialValue variable>",
-                        ));
-                    }
-                    let (var, value) = initial_value(file, name, iv)?;
-                    detail
-                        .parameters
-                        .push((name.to_string(), var.clone(), loc(iv)));
-                    parameters.push((var, value));
-                }
-            }
-            detail.components.push((name.to_string(), loc(sim)));
-            components.push(Component {
-                name: name.to_string(),
-                fmu,
-                decimation,
-                parameters,
-            });
-        }
+/// One `<Simulator name source [stepSize]>` with its initial values.
+fn simulator(
+    file: &str,
+    sim: &Element,
+    dir: &Path,
+    opts: &LoadOptions,
+    base_step: Option<f64>,
+    detail: &mut Detail,
+) -> Result<Component, SystemError> {
+    if !sim.is(NS_OSP, "Simulator") {
+        return Err(SystemError::schema(file, sim, "expected <Simulator>"));
     }
-
-    for conns in root.children_named(NS_OSP, "Connections") {
-        for c in &conns.children {
-            if !c.is(NS_OSP, "VariableConnection") {
-                return Err(SystemError::schema(
-                    file,
-                    c,
-                    format!("<{}> not supported: expected <VariableConnection>", c.qname),
-                ));
-            }
-            let vars: Vec<&Element> = c.children_named(NS_OSP, "Variable").collect();
-            let [a, b] = vars.as_slice() else {
-                return Err(SystemError::schema(
-                    file,
-                    c,
-                    format!(
-                        "expected two <Variable simulator name>, found {}",
-                        vars.len()
-                    ),
-                ));
-            };
-            let end = |v: &Element| -> Result<Endpoint, SystemError> {
-                Ok(Endpoint {
-                    instance: req(file, v, "simulator")?.to_string(),
-                    variable: req(file, v, "name")?.to_string(),
-                })
-            };
-            let (mut from, mut to) = (end(a)?, end(b)?);
-            if a.attr("causality") == Some("input") && b.attr("causality") == Some("output") {
-                std::mem::swap(&mut from, &mut to);
-            }
-            detail.connections.push((from.clone(), to.clone(), loc(c)));
-            connections.push(Connection {
-                from,
-                to,
-                factor: 1.0,
-                offset: 0.0,
-            });
+    let name = req(file, sim, "name")?;
+    let src = req(file, sim, "source")?;
+    let fmu = match find_fmu(dir, src, opts) {
+        Some(p) => p,
+        None if !opts.require_fmus => super::absolute(&resolve_source(dir, src)),
+        None => {
+            return Err(SystemError::MissingFmu {
+                file: file.to_string(),
+                line: sim.line,
+                instance: name.to_string(),
+                source_attr: src.to_string(),
+                path: resolve_source(dir, src),
+                searched: opts.fmu_dirs.clone(),
+            })
         }
-    }
-
-    let system = SystemStructure {
-        source,
-        components,
-        connections,
-        base_step,
-        start_time,
-        stop_time,
-        algorithm,
     };
-    Ok(Loaded { system, detail })
+    let decimation = decimation(file, sim, name, base_step)?;
+    let mut parameters = Vec::new();
+    for ivs in sim.children_named(NS_OSP, "InitialValues") {
+        for iv in &ivs.children {
+            if !iv.is(NS_OSP, "InitialValue") {
+                return Err(SystemError::schema(
+                    file,
+                    iv,
+                    "expected <InitialValue variable>",
+                ));
+            }
+            let (var, value) = initial_value(file, name, iv)?;
+            detail
+                .parameters
+                .push((name.to_string(), var.clone(), loc(file, iv)));
+            parameters.push((var, value));
+        }
+    }
+    detail.components.push((name.to_string(), loc(file, sim)));
+    Ok(Component {
+        name: name.to_string(),
+        fmu,
+        decimation,
+        parameters,
+    })
+}
+
+/// One `<VariableConnection>` of two `<Variable simulator name [causality]>`.
+fn connection(file: &str, c: &Element, detail: &mut Detail) -> Result<Connection, SystemError> {
+    if !c.is(NS_OSP, "VariableConnection") {
+        return Err(SystemError::schema(
+            file,
+            c,
+            format!("<{}> not supported: expected <VariableConnection>", c.qname),
+        ));
+    }
+    let vars: Vec<&Element> = c.children_named(NS_OSP, "Variable").collect();
+    let [a, b] = vars.as_slice() else {
+        return Err(SystemError::schema(
+            file,
+            c,
+            format!(
+                "expected two <Variable simulator name>, found {}",
+                vars.len()
+            ),
+        ));
+    };
+    let end = |v: &Element| -> Result<Endpoint, SystemError> {
+        Ok(Endpoint {
+            instance: req(file, v, "simulator")?.to_string(),
+            variable: req(file, v, "name")?.to_string(),
+        })
+    };
+    let (mut from, mut to) = (end(a)?, end(b)?);
+    if a.attr("causality") == Some("input") && b.attr("causality") == Some("output") {
+        std::mem::swap(&mut from, &mut to);
+    }
+    detail
+        .connections
+        .push((from.clone(), to.clone(), loc(file, c)));
+    Ok(Connection {
+        from,
+        to,
+        factor: 1.0,
+        offset: 0.0,
+    })
 }
