@@ -7,78 +7,23 @@
 pub mod fmi2;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// The workspace as `cargo metadata` describes it.
+/// The workspace as `cargo xtask` sees it ([`xtask::workspace::Workspace`]: root, target
+/// directory, FMU crates, packaged FMUs), with the checks the tests make on it.
 #[derive(Debug, Clone)]
-pub struct Workspace {
-    pub root: PathBuf,
-    pub target_dir: PathBuf,
-    /// FMU crates (packages under fmus/ with a feature `export`): (name, directory), sorted.
-    pub fmu_crates: Vec<(String, PathBuf)>,
+pub struct Workspace(xtask::workspace::Workspace);
+
+impl std::ops::Deref for Workspace {
+    type Target = xtask::workspace::Workspace;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
 }
 
 impl Workspace {
-    /// Query `cargo metadata` (`$CARGO` when run under cargo).
+    /// Query `cargo metadata` (`$CARGO` when run under cargo); fails the test if it cannot.
     pub fn load() -> Workspace {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.toml");
-        let out = Command::new(cargo)
-            .args([
-                "metadata",
-                "--format-version",
-                "1",
-                "--no-deps",
-                "--manifest-path",
-            ])
-            .arg(&manifest)
-            .output()
-            .expect("running cargo metadata");
-        assert!(
-            out.status.success(),
-            "cargo metadata failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value =
-            serde_json::from_slice(&out.stdout).expect("cargo metadata JSON");
-        let root = PathBuf::from(v["workspace_root"].as_str().expect("workspace_root"));
-        let target_dir = PathBuf::from(v["target_directory"].as_str().expect("target_directory"));
-        let fmus = root.join("fmus");
-        let mut fmu_crates = Vec::new();
-        for p in v["packages"].as_array().expect("packages") {
-            let name = p["name"].as_str().unwrap_or_default().to_string();
-            let dir = PathBuf::from(p["manifest_path"].as_str().unwrap_or_default())
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default();
-            if dir.starts_with(&fmus) && p["features"].get("export").is_some() {
-                fmu_crates.push((name, dir));
-            }
-        }
-        fmu_crates.sort();
-        Workspace {
-            root,
-            target_dir,
-            fmu_crates,
-        }
-    }
-
-    /// `<target-dir>/fmu`, where `cargo xtask package` writes.
-    pub fn fmu_dir(&self) -> PathBuf {
-        self.target_dir.join("fmu")
-    }
-
-    /// Every `<target-dir>/fmu/*.fmu`, sorted.
-    pub fn packaged_fmus(&self) -> Vec<PathBuf> {
-        let mut v: Vec<PathBuf> = std::fs::read_dir(self.fmu_dir())
-            .map(|rd| {
-                rd.filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|x| x == "fmu"))
-                    .collect()
-            })
-            .unwrap_or_default();
-        v.sort();
-        v
+        Workspace(xtask::workspace::Workspace::load().unwrap_or_else(|e| panic!("{e:#}")))
     }
 
     /// The packaged FMUs, failing the test (with the command to run) when there are none.
@@ -97,12 +42,12 @@ impl Workspace {
         let fmus = self.packaged_fmus();
         self.fmu_crates
             .iter()
-            .filter(|(n, _)| {
+            .filter(|c| {
                 !fmus
                     .iter()
-                    .any(|f| f.file_stem().is_some_and(|s| s == n.as_str()))
+                    .any(|f| f.file_stem().is_some_and(|s| s == c.name.as_str()))
             })
-            .map(|(n, _)| n.clone())
+            .map(|c| c.name.clone())
             .collect()
     }
 }
@@ -147,10 +92,10 @@ pub fn unpack(fmu: &Path, dest_root: &Path) -> Unpacked {
     let dir = dest_root.join(stem);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("create unpack dir");
-    let f = std::fs::File::open(fmu).unwrap_or_else(|e| panic!("{}: {e}", fmu.display()));
-    let mut z =
-        zip::ZipArchive::new(f).unwrap_or_else(|e| panic!("{}: not a zip: {e}", fmu.display()));
-    z.extract(&dir)
+    let mut z = orchestrator::archive::open(fmu)
+        .unwrap_or_else(|e| panic!("{}: not a readable zip: {e}", fmu.display()));
+    // the master's guards: member paths inside the archive, no links, size and count limits
+    orchestrator::archive::extract_to(&mut z, &dir, &orchestrator::archive::policy().limits)
         .unwrap_or_else(|e| panic!("{}: extract: {e}", fmu.display()));
     let xml_path = dir.join("modelDescription.xml");
     let xml = std::fs::read_to_string(&xml_path)

@@ -13,12 +13,12 @@
 //! renamed into place, so a reader never sees a half-written archive.
 
 use crate::describe::Description;
-use crate::workspace::FmuCrate;
 use anyhow::{bail, Context, Result};
 use modeldesc::{ModelDescription, VarKind};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use xtask::workspace::FmuCrate;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 

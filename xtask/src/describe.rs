@@ -6,12 +6,12 @@
 //! The text is checked here: it must parse, name the crate as modelIdentifier, carry the GUID
 //! its content hashes to, and be reproduced by this workspace's writer.
 
-use crate::workspace::FmuCrate;
 use anyhow::{bail, Context, Result};
 use modeldesc::ModelDescription;
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::path::Path;
+use xtask::workspace::FmuCrate;
 
 /// Name of the description symbol.
 pub const SYMBOL: &[u8] = b"sahc_model_description_xml";

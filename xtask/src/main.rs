@@ -15,7 +15,8 @@
 
 mod archive;
 mod describe;
-mod workspace;
+
+use xtask::workspace;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
@@ -85,7 +86,7 @@ fn run() -> Result<()> {
                     ws.root.display()
                 );
             }
-            let out_dir = ws.target_dir.join("fmu");
+            let out_dir = ws.fmu_dir();
             std::fs::create_dir_all(&out_dir)
                 .with_context(|| format!("creating {}", out_dir.display()))?;
             let mut written: Vec<PathBuf> = Vec::new();

@@ -1,5 +1,5 @@
-//! Finding the workspace, its target directory and its FMU crates (`cargo metadata`), and
-//! building one FMU crate's cdylib.
+//! Finding the workspace, its target directory and its FMU crates (`cargo metadata`), where
+//! their packaged `.fmu` files are, and building one FMU crate's cdylib.
 
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -17,7 +17,9 @@ pub struct FmuCrate {
 }
 
 /// The workspace as `cargo metadata` describes it.
+#[derive(Debug, Clone)]
 pub struct Workspace {
+    /// The directory of the workspace's Cargo.toml.
     pub root: PathBuf,
     /// `$CARGO_TARGET_DIR` or `build.target-dir` or `<root>/target`.
     pub target_dir: PathBuf,
@@ -31,6 +33,8 @@ pub fn cargo() -> String {
 }
 
 impl Workspace {
+    /// Query `cargo metadata` (`$CARGO` when run under cargo) for the workspace this crate is
+    /// part of.
     pub fn load() -> Result<Workspace> {
         let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.toml");
         let out = Command::new(cargo())
@@ -98,6 +102,25 @@ impl Workspace {
         })
     }
 
+    /// `<target-dir>/fmu`, where `cargo xtask package` writes.
+    pub fn fmu_dir(&self) -> PathBuf {
+        self.target_dir.join("fmu")
+    }
+
+    /// Every `<target-dir>/fmu/*.fmu`, sorted (none when the folder does not exist).
+    pub fn packaged_fmus(&self) -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(self.fmu_dir())
+            .map(|rd| {
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == "fmu"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    /// The FMU crate called `name`, or an error listing those there are.
     pub fn find(&self, name: &str) -> Result<&FmuCrate> {
         self.fmu_crates.iter().find(|c| c.name == name).with_context(|| {
             format!(
