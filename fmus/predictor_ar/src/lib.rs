@@ -52,6 +52,7 @@ impl Predictor for Ar {
     const MODEL_IDENTIFIER: &'static str = "predictor_ar";
     const DESCRIPTION: &'static str =
         "Barge heave/pitch predictor: AR(p) per channel, least squares on the Fig. 4 training seas, iterated to the horizon";
+    type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
         let dir = ctx.resource_dir.ok_or_else(|| {

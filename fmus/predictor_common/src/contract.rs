@@ -2,37 +2,12 @@
 //! pass-through, around a [`Predictor`] that only maps a history window to a prediction.
 
 use crate::history::History;
+pub use crate::variables::vr;
+use crate::variables::{check_contract_real, describe, read_config};
+use fmi2_export::table::Var;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
-use modeldesc::{Builder, Causality, ModelDescription, Variability};
+use modeldesc::ModelDescription;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
-
-/// Real value references of the contract (identical in every predictor FMU).
-pub mod vr {
-    /// Input: barge heave [m].
-    pub const HEAVE: u32 = 0;
-    /// Input: barge pitch [rad].
-    pub const PITCH: u32 = 1;
-    /// Parameter: prediction horizon [s].
-    pub const HORIZON: u32 = 2;
-    /// Parameter: sampling period of the inputs [s].
-    pub const SAMPLE_PERIOD: u32 = 3;
-    /// Output: predicted heave [m].
-    pub const HEAVE_PRED: u32 = 4;
-    /// Output: predicted pitch [rad].
-    pub const PITCH_PRED: u32 = 5;
-    /// Parameter: std of the white measurement noise on `heave`, per sample [m].
-    pub const NOISE_HEAVE: u32 = 6;
-    /// Parameter: std of the white measurement noise on `pitch`, per sample [rad].
-    pub const NOISE_PITCH: u32 = 7;
-    /// Parameter: natural frequency of the Eq. 21 low-pass [rad/s].
-    pub const OMEGA_N: u32 = 8;
-    /// First value reference of the predictor-specific Real parameters.
-    pub const FIRST_EXTRA: u32 = 9;
-    /// Integer parameter: 0 = the inputs are the measurement samples, 1 = they passed Eq. 21.
-    pub const INPUT_FILTER: u32 = 0;
-    /// Boolean output: enough history held.
-    pub const READY: u32 = 0;
-}
 
 /// Default Eq. 21 natural frequency [rad/s] (paper Sect. 4.3).
 pub const DEFAULT_OMEGA_N: f64 = 0.8;
@@ -123,60 +98,18 @@ pub const DEFAULT_HORIZON_S: f64 = 3.0;
 /// Default sampling period [s]: the paper's data rate (Sect. 2.3).
 pub const DEFAULT_SAMPLE_PERIOD_S: f64 = 0.1;
 
-/// A predictor-specific Real parameter (fixed variability).
-#[derive(Debug, Clone, Copy)]
-pub struct ParamSpec {
-    pub name: &'static str,
-    /// SI unit, or "" for a dimensionless parameter.
-    pub unit: &'static str,
-    pub start: f64,
-    pub min: f64,
-    pub max: f64,
-    pub description: &'static str,
-}
-
-/// The assumed JONSWAP sea of the predictors that model the motion spectrum (`hs`, `tp`,
-/// `gamma`; used when their `spectrum` parameter is 0), in this order.
-pub fn assumed_sea_parameters() -> [ParamSpec; 3] {
-    [
-        ParamSpec {
-            name: "hs",
-            unit: "m",
-            start: 3.0,
-            min: 0.01,
-            max: 20.0,
-            description: "Significant wave height of the assumed JONSWAP sea (spectrum = 0)",
-        },
-        ParamSpec {
-            name: "tp",
-            unit: "s",
-            start: 12.0,
-            min: 3.0,
-            max: 30.0,
-            description: "Peak period of the assumed JONSWAP sea (spectrum = 0)",
-        },
-        ParamSpec {
-            name: "gamma",
-            unit: "",
-            start: 3.3,
-            min: 1.0,
-            max: 10.0,
-            description: "Peak enhancement factor of the assumed JONSWAP sea (spectrum = 0)",
-        },
-    ]
-}
-
-/// Parameter values seen at `exit_initialization`.
+/// Parameter values seen at `exit_initialization`, each within its declared range; `X` holds
+/// the predictor's own parameters ([`Predictor::Extra`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Config {
-    /// Prediction horizon [s], validated to 0..=5.
+pub struct Config<X = ()> {
+    /// Prediction horizon [s], 0..=[`MAX_HORIZON_S`].
     pub horizon_s: f64,
-    /// Sampling period [s], validated > 0.
+    /// Sampling period [s], >= 1 ms.
     pub sample_period_s: f64,
-    /// What the inputs are (noise, Eq. 21 filter), validated.
+    /// What the inputs are (noise, Eq. 21 filter).
     pub chain: InputChain,
-    /// Values of [`Predictor::extra_parameters`], in declaration order.
-    pub extra: Vec<f64>,
+    /// Values of [`Predictor::extra_parameters`].
+    pub extra: X,
 }
 
 /// What a predictor implements: everything else (sampling, ready, FMI) is generic.
@@ -185,14 +118,21 @@ pub trait Predictor: Clone + Send + Serialize + DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     /// One-line description for modelDescription.xml.
     const DESCRIPTION: &'static str;
-    /// Predictor-specific Real parameters (value references from [`vr::FIRST_EXTRA`]).
-    fn extra_parameters() -> Vec<ParamSpec> {
+    /// Values of the predictor's own parameters, read from [`Predictor::extra_parameters`]
+    /// (`()` for a predictor without any).
+    type Extra: Default + Clone;
+    /// The predictor's own Real parameters, each declared once (name, unit, start, range,
+    /// description, the field of [`Predictor::Extra`] it is read into): build them with
+    /// [`crate::parameter`] and list them through [`crate::numbered`] (value references from
+    /// [`vr::FIRST_EXTRA`]). Their ranges are checked before [`Predictor::configure`].
+    fn extra_parameters() -> Vec<Var<Self::Extra>> {
         Vec::new()
     }
     /// Load resources (coefficients, weights) at instantiation.
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError>;
-    /// Validate the parameters and precompute (e.g. Wiener weights for the horizon).
-    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError>;
+    /// Check the rules that tie parameters together or to the resources, and precompute (e.g.
+    /// Wiener weights for the horizon); each value is already within its declared range.
+    fn configure(&mut self, cfg: &Config<Self::Extra>) -> Result<(), ModelError>;
     /// Samples needed before `predict` may be called (also the history kept).
     fn history_len(&self) -> usize;
     /// Called for every sample, before `predict` (streaming predictors update state here).
@@ -206,142 +146,6 @@ pub trait Predictor: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn check_restored(&self) -> Result<(), ModelError> {
         Ok(())
     }
-}
-
-/// The variable table of predictor `P` (the contract head plus its extra parameters).
-pub fn describe<P: Predictor>() -> ModelDescription {
-    let mut b = Builder::new(P::MODEL_IDENTIFIER, P::DESCRIPTION);
-    b.default_experiment(0.0, 100.0, 0.005);
-    b.real(
-        vr::HEAVE,
-        "heave",
-        Causality::Input,
-        Variability::Continuous,
-    )
-    .unit("m")
-    .start(0.0)
-    .describe("Barge heave, sampled at t0 + n*sample_period");
-    b.real(
-        vr::PITCH,
-        "pitch",
-        Causality::Input,
-        Variability::Continuous,
-    )
-    .unit("rad")
-    .display_unit("deg")
-    .start(0.0)
-    .describe("Barge pitch, sampled at t0 + n*sample_period");
-    b.real(
-        vr::HORIZON,
-        "horizon",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .unit("s")
-    .start(DEFAULT_HORIZON_S)
-    .min(0.0)
-    .max(MAX_HORIZON_S)
-    .describe("Prediction horizon: outputs are the motion predicted for t_s + horizon");
-    b.real(
-        vr::SAMPLE_PERIOD,
-        "sample_period",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .unit("s")
-    .start(DEFAULT_SAMPLE_PERIOD_S)
-    .min(1e-3)
-    .describe("Sampling period of the inputs, independent of the communication step");
-    b.real(
-        vr::HEAVE_PRED,
-        "heave_pred",
-        Causality::Output,
-        Variability::Discrete,
-    )
-    .unit("m")
-    .start(0.0)
-    .depends_on(&[])
-    .describe("Predicted heave at t_s + horizon (last sample while ready is false)");
-    b.real(
-        vr::PITCH_PRED,
-        "pitch_pred",
-        Causality::Output,
-        Variability::Discrete,
-    )
-    .unit("rad")
-    .display_unit("deg")
-    .start(0.0)
-    .depends_on(&[])
-    .describe("Predicted pitch at t_s + horizon (last sample while ready is false)");
-    b.real(
-        vr::NOISE_HEAVE,
-        "noise_heave",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .unit("m")
-    .start(0.0)
-    .min(0.0)
-    .max(100.0)
-    .describe("Std of the white measurement noise on the heave samples (0 = clean); bind the sensor's value");
-    b.real(
-        vr::NOISE_PITCH,
-        "noise_pitch",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .unit("rad")
-    .display_unit("deg")
-    .start(0.0)
-    .min(0.0)
-    .max(1.0)
-    .describe("Std of the white measurement noise on the pitch samples (0 = clean); bind the sensor's value");
-    b.real(
-        vr::OMEGA_N,
-        "omega_n",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .unit("rad/s")
-    .start(DEFAULT_OMEGA_N)
-    .min(1e-3)
-    .max(1e3)
-    .describe(
-        "Natural frequency of the Eq. 21 low-pass the inputs passed (used when input_filter = 1)",
-    );
-    b.integer(
-        vr::INPUT_FILTER,
-        "input_filter",
-        Causality::Parameter,
-        Variability::Fixed,
-    )
-    .start_int(0)
-    .min(0.0)
-    .max(1.0)
-    .describe(
-        "0: the inputs are the (noisy) measurement samples; 1: they passed the Eq. 21 low-pass",
-    );
-    for (i, p) in P::extra_parameters().iter().enumerate() {
-        let v = b
-            .real(
-                vr::FIRST_EXTRA + i as u32,
-                p.name,
-                Causality::Parameter,
-                Variability::Fixed,
-            )
-            .start(p.start)
-            .min(p.min)
-            .max(p.max)
-            .describe(p.description);
-        if !p.unit.is_empty() {
-            v.unit(p.unit);
-        }
-    }
-    b.boolean(vr::READY, "ready", Causality::Output, Variability::Discrete)
-        .start_bool(false)
-        .depends_on(&[])
-        .describe("True once enough history is held; before that the outputs pass the last sample through");
-    b.finish()
 }
 
 /// The FMU model of predictor `P`: implements [`fmi2_export::Model`].
@@ -384,61 +188,6 @@ impl<P: Predictor> PredictorFmu<P> {
     }
 }
 
-fn validate(values: &Values, n_extra: usize) -> Result<Config, ModelError> {
-    let horizon_s = values.real(vr::HORIZON);
-    if !(0.0..=MAX_HORIZON_S).contains(&horizon_s) {
-        return Err(ModelError::Error(format!(
-            "horizon: expected 0..={MAX_HORIZON_S} s, found {horizon_s}"
-        )));
-    }
-    let sample_period_s = values.real(vr::SAMPLE_PERIOD);
-    if !(sample_period_s.is_finite() && sample_period_s >= 1e-3) {
-        return Err(ModelError::Error(format!(
-            "sample_period: expected a finite value >= 0.001 s, found {sample_period_s}"
-        )));
-    }
-    let noise_heave = values.real(vr::NOISE_HEAVE);
-    if !(noise_heave.is_finite() && (0.0..=100.0).contains(&noise_heave)) {
-        return Err(ModelError::Error(format!(
-            "noise_heave: expected 0..=100 m, found {noise_heave}"
-        )));
-    }
-    let noise_pitch = values.real(vr::NOISE_PITCH);
-    if !(noise_pitch.is_finite() && (0.0..=1.0).contains(&noise_pitch)) {
-        return Err(ModelError::Error(format!(
-            "noise_pitch: expected 0..=1 rad, found {noise_pitch}"
-        )));
-    }
-    let omega_n = values.real(vr::OMEGA_N);
-    if !(omega_n.is_finite() && (1e-3..=1e3).contains(&omega_n)) {
-        return Err(ModelError::Error(format!(
-            "omega_n: expected 0.001..=1000 rad/s, found {omega_n}"
-        )));
-    }
-    let eq21 = match values.integer(vr::INPUT_FILTER) {
-        0 => false,
-        1 => true,
-        f => {
-            return Err(ModelError::Error(format!(
-                "input_filter: expected 0 (measurement samples) or 1 (Eq. 21 low-pass), found {f}"
-            )))
-        }
-    };
-    let extra = (0..n_extra)
-        .map(|i| values.real(vr::FIRST_EXTRA + i as u32))
-        .collect();
-    Ok(Config {
-        horizon_s,
-        sample_period_s,
-        chain: InputChain {
-            noise_std: [noise_heave, noise_pitch],
-            eq21,
-            omega_n,
-        },
-        extra,
-    })
-}
-
 impl<P: Predictor> Model for PredictorFmu<P> {
     fn description() -> ModelDescription {
         describe::<P>()
@@ -461,17 +210,11 @@ impl<P: Predictor> Model for PredictorFmu<P> {
         if !(self.t0_s.is_finite()) {
             return Err(bad(format!("t0 = {} s, expected finite", self.t0_s)));
         }
-        if !(self.sample_period_s.is_finite() && self.sample_period_s >= 1e-3) {
-            return Err(bad(format!(
-                "sample_period = {} s, expected a finite value >= 0.001 s",
-                self.sample_period_s
-            )));
-        }
-        if !(0.0..=MAX_HORIZON_S).contains(&self.horizon_s) {
-            return Err(bad(format!(
-                "horizon = {} s, expected 0..={MAX_HORIZON_S} s",
-                self.horizon_s
-            )));
+        for (r, x) in [
+            (vr::SAMPLE_PERIOD, self.sample_period_s),
+            (vr::HORIZON, self.horizon_s),
+        ] {
+            check_contract_real(r, x).map_err(|e| bad(e.to_string()))?;
         }
         Ok(())
     }
@@ -498,16 +241,7 @@ impl<P: Predictor> Model for PredictorFmu<P> {
         t: f64,
         log: &mut dyn Log,
     ) -> Result<(), ModelError> {
-        let specs = P::extra_parameters();
-        let cfg = validate(values, specs.len())?;
-        for (spec, v) in specs.iter().zip(&cfg.extra) {
-            if !(v.is_finite() && *v >= spec.min && *v <= spec.max) {
-                return Err(ModelError::Error(format!(
-                    "{}: expected {}..={} {}, found {}",
-                    spec.name, spec.min, spec.max, spec.unit, v
-                )));
-            }
-        }
+        let cfg = read_config::<P>(values)?;
         self.predictor.configure(&cfg)?;
         self.history = History::new(self.predictor.history_len());
         self.t0_s = t;
@@ -578,6 +312,7 @@ pub struct Persistence;
 impl Predictor for Persistence {
     const MODEL_IDENTIFIER: &'static str = "predictor_persistence";
     const DESCRIPTION: &'static str = "Persistence baseline: predicted motion = last sample";
+    type Extra = ();
     fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
         Ok(Persistence)
     }

@@ -11,9 +11,14 @@
 //! | 3 | `sample_period` | parameter (fixed) | s | the inputs are sampled every `sample_period` |
 //! | 4 | `heave_pred` | output (discrete) | m | predicted heave at t_s + horizon |
 //! | 5 | `pitch_pred` | output (discrete) | rad | predicted pitch at t_s + horizon |
-//! | 6.. | predictor-specific parameters | | | |
+//! | 6 | `noise_heave` | parameter (fixed) | m | std of the measurement noise on `heave` |
+//! | 7 | `noise_pitch` | parameter (fixed) | rad | std of the measurement noise on `pitch` |
+//! | 8 | `omega_n` | parameter (fixed) | rad/s | natural frequency of the Eq. 21 low-pass |
+//! | 9.. | predictor-specific parameters | parameter (fixed) | | |
 //!
+//! Integer vr 0: `input_filter` (parameter): 1 when the inputs passed the Eq. 21 low-pass.
 //! Boolean vr 0: `ready` (output, discrete): false until the predictor holds enough history.
+//! Every variable is declared once ([`variables`]).
 //!
 //! Sampling and feedthrough: sample instants are `t0 + n * sample_period` (integer n, never
 //! accumulated). A `do_step(t, h)` takes every sample instant in `[t, t + h)` from the inputs set
@@ -30,10 +35,12 @@ pub mod history;
 pub mod restore;
 pub mod shaping;
 pub mod testing;
+pub mod variables;
 pub mod weights;
 
 pub use contract::*;
 pub use history::History;
+pub use variables::{assumed_sea_parameters, describe, numbered, parameter, read_config};
 
 /// Linear interpolation of a predicted trajectory: `traj[k]` is the prediction at (k+1)·`dt_s`,
 /// `current` the value at 0; `horizon_s` beyond the trajectory gives its last point. No

@@ -92,7 +92,10 @@ pub fn instantiate<P: Predictor>(
 
 /// Check the whole predictor contract for `P` (see `fmus/PREDICTORS.md`).
 pub fn check_contract<P: Predictor>(resource_dir: Option<&Path>, extra: &[(u32, f64)]) {
-    // 1. Names, value references, causalities, units, feedthrough.
+    // 1. Names, value references, causalities, units, feedthrough; the predictor's own
+    // parameters consistent with the contract's.
+    let problems = crate::variables::problems::<P>();
+    assert!(problems.is_empty(), "{problems:#?}");
     let md = PredictorFmu::<P>::description();
     let expect = [
         ("heave", vr::HEAVE, Causality::Input, "m"),

@@ -7,11 +7,14 @@
 
 pub mod model;
 
+use fmi2_export::table::Var;
 use fmi2_export::{InstantiateContext, ModelError};
 use model::{discretise, fit_resonators, Filter, Resonators};
-use predictor_common::shaping::Notch;
-use predictor_common::{Config, InputChain, ParamSpec, Predictor, PredictorFmu};
-use predictor_wiener::{estimate::estimate_spectrum, ResponseSpectrum};
+use predictor_common::shaping::{notch_parameters, Notch};
+use predictor_common::{
+    assumed_sea_parameters, numbered, parameter, Config, InputChain, Predictor, PredictorFmu,
+};
+use predictor_wiener::{estimate::estimate_spectrum, spectrum_parameters, ResponseSpectrum};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use serde::{Deserialize, Serialize};
@@ -25,14 +28,61 @@ pub const DEFAULT_SETTLE_S: f64 = 30.0;
 /// Samples the filter re-runs over after a refit of the estimated spectrum.
 pub const RERUN_S: f64 = 300.0;
 
-/// Where the model's spectrum comes from (parameter `spectrum`).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-pub enum SpectrumSource {
-    /// JONSWAP(`hs`, `tp`, `gamma`) × the barge RAOs.
-    #[default]
-    Preset,
-    /// Estimated from the input (Welch, `predictor_wiener::estimate`), refitted periodically.
-    Estimated,
+/// Where the model's spectrum comes from (parameter `spectrum`, as in `predictor_wiener`).
+pub use predictor_wiener::SpectrumSource;
+
+/// Values of the Kalman predictor's own parameters ([`Kalman::extra_parameters`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Parameters {
+    /// Assumed JONSWAP sea: `hs` [m], `tp` [s], `gamma`.
+    pub hs_m: f64,
+    pub tp_s: f64,
+    pub gamma: f64,
+    /// `spectrum`: 0 preset, 1 estimated ([`SpectrumSource::from_parameter`]).
+    pub spectrum: f64,
+    /// `estimate_length` [s].
+    pub estimate_length_s: f64,
+    /// `refit_period` [s].
+    pub refit_period_s: f64,
+    /// `resonators`: number of frequency bands (an integer).
+    pub resonators: f64,
+    /// `bandwidth`, in units of a band's width.
+    pub bandwidth: f64,
+    /// `settle` [s].
+    pub settle_s: f64,
+    /// `stages` per band: 1 or 2.
+    pub stages: f64,
+    /// `notch_omega` [rad/s] (0 = off) and `notch_q`.
+    pub notch_omega: f64,
+    pub notch_q: f64,
+}
+
+/// The parameters of the motion model itself (`resonators`, `bandwidth`, `settle`, `stages`).
+fn model_parameters() -> [Var<Parameters>; 4] {
+    let parameter = parameter::<Parameters>;
+    [
+        parameter("resonators")
+            .start(DEFAULT_RESONATORS)
+            .range(1.0, 64.0)
+            .bind_f64(|p| &mut p.resonators)
+            .describe("Number of frequency bands of the motion model, each one resonator or two-stage model (integer)"),
+        parameter("bandwidth")
+            .start(DEFAULT_BANDWIDTH)
+            .range(0.05, 10.0)
+            .bind_f64(|p| &mut p.bandwidth)
+            .describe("Half-power bandwidth of each resonator, in units of its frequency band's width"),
+        parameter("settle")
+            .unit("s")
+            .start(DEFAULT_SETTLE_S)
+            .range(0.1, 600.0)
+            .bind_f64(|p| &mut p.settle_s)
+            .describe("Input held before ready (the filter starts from a zero state; spectrum = 1 waits for estimate_length)"),
+        parameter("stages")
+            .start(2.0)
+            .range(1.0, 2.0)
+            .bind_f64(|p| &mut p.stages)
+            .describe("Second-order stages per band: 1 = one damped resonator, 2 = a resonator driven by a second one (spectrum falls off twice as fast)"),
+    ]
 }
 
 /// The FMU's predictor.
@@ -83,120 +133,68 @@ impl Predictor for Kalman {
     const DESCRIPTION: &'static str =
         "Barge heave/pitch predictor: Kalman filter on a resonator-sum model of the motion spectrum with the declared input chain (noise, Eq. 21), prediction in closed form";
 
-    fn extra_parameters() -> Vec<ParamSpec> {
-        let mut v = predictor_common::assumed_sea_parameters().to_vec();
-        v.extend([
-            ParamSpec {
-                name: "spectrum",
-                unit: "",
-                start: 0.0,
-                min: 0.0,
-                max: 1.0,
-                description: "0: JONSWAP(hs, tp, gamma) x RAOs; 1: estimated from the input (Welch over estimate_length, refitted every refit_period; not ready before)",
-            },
-            ParamSpec {
-                name: "estimate_length",
-                unit: "s",
-                start: 900.0,
-                min: 60.0,
-                max: 3600.0,
-                description: "Input length the estimated spectrum uses (spectrum = 1)",
-            },
-            ParamSpec {
-                name: "refit_period",
-                unit: "s",
-                start: 120.0,
-                min: 1.0,
-                max: 3600.0,
-                description: "Interval between refits of the estimated spectrum (spectrum = 1)",
-            },
-            ParamSpec {
-                name: "resonators",
-                unit: "",
-                start: DEFAULT_RESONATORS,
-                min: 1.0,
-                max: 64.0,
-                description: "Number of frequency bands of the motion model, each one resonator or two-stage model (integer)",
-            },
-            ParamSpec {
-                name: "bandwidth",
-                unit: "",
-                start: DEFAULT_BANDWIDTH,
-                min: 0.05,
-                max: 10.0,
-                description: "Half-power bandwidth of each resonator, in units of its frequency band's width",
-            },
-            ParamSpec {
-                name: "settle",
-                unit: "s",
-                start: DEFAULT_SETTLE_S,
-                min: 0.1,
-                max: 600.0,
-                description: "Input held before ready (the filter starts from a zero state; spectrum = 1 waits for estimate_length)",
-            },
-            ParamSpec {
-                name: "stages",
-                unit: "",
-                start: 2.0,
-                min: 1.0,
-                max: 2.0,
-                description: "Second-order stages per band: 1 = one damped resonator, 2 = a resonator driven by a second one (spectrum falls off twice as fast)",
-            },
-        ]);
-        v.extend(predictor_common::shaping::notch_parameters());
-        v
+    type Extra = Parameters;
+
+    fn extra_parameters() -> Vec<Var<Parameters>> {
+        numbered(
+            assumed_sea_parameters::<Parameters>(
+                |p| &mut p.hs_m,
+                |p| &mut p.tp_s,
+                |p| &mut p.gamma,
+            )
+            .into_iter()
+            .chain(spectrum_parameters::<Parameters>(
+                |p| &mut p.spectrum,
+                |p| &mut p.estimate_length_s,
+                |p| &mut p.refit_period_s,
+            ))
+            .chain(model_parameters())
+            .chain(notch_parameters::<Parameters>(
+                |p| &mut p.notch_omega,
+                |p| &mut p.notch_q,
+            )),
+        )
     }
 
     fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
         Ok(Kalman::default())
     }
 
-    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let e: [f64; 12] = cfg.extra.as_slice().try_into().map_err(|_| {
-            ModelError::Error(format!(
-                "predictor_kalman: expected 12 predictor parameters (extra_parameters), found {}",
-                cfg.extra.len()
-            ))
-        })?;
-        let (hs_m, tp_s, gamma) = (e[0], e[1], e[2]);
-        self.source = match e[3] {
-            x if x == 0.0 => SpectrumSource::Preset,
-            x if x == 1.0 => SpectrumSource::Estimated,
-            x => {
-                return Err(ModelError::Error(format!(
-                "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
-            )))
-            }
-        };
-        if e[6].fract() != 0.0 {
+    fn configure(&mut self, cfg: &Config<Parameters>) -> Result<(), ModelError> {
+        let p = &cfg.extra;
+        self.source = SpectrumSource::from_parameter(p.spectrum)?;
+        if p.resonators.fract() != 0.0 {
             return Err(ModelError::Error(format!(
                 "resonators: expected an integer 1..=64, found {}",
-                e[6]
+                p.resonators
+            )));
+        }
+        if p.stages.fract() != 0.0 {
+            return Err(ModelError::Error(format!(
+                "stages: expected 1 (resonators) or 2 (two-stage band models), found {}",
+                p.stages
             )));
         }
         self.chain = cfg.chain;
         self.dt_s = cfg.sample_period_s;
         self.horizon_s = cfg.horizon_s;
-        self.est_len = ((e[4] / cfg.sample_period_s).round() as usize).max(256);
-        self.refit_every = ((e[5] / cfg.sample_period_s).round() as usize).max(1);
-        self.m = e[6] as usize;
-        self.bandwidth = e[7];
-        self.stages = match e[9] {
-            x if x == 1.0 || x == 2.0 => x as usize,
-            x => {
-                return Err(ModelError::Error(format!(
-                    "stages: expected 1 (resonators) or 2 (two-stage band models), found {x}"
-                )))
-            }
-        };
-        self.settle = ((e[8] / cfg.sample_period_s).round() as usize).max(1);
+        self.est_len = ((p.estimate_length_s / cfg.sample_period_s).round() as usize).max(256);
+        self.refit_every = ((p.refit_period_s / cfg.sample_period_s).round() as usize).max(1);
+        self.m = p.resonators as usize;
+        self.bandwidth = p.bandwidth;
+        self.stages = p.stages as usize;
+        self.settle = ((p.settle_s / cfg.sample_period_s).round() as usize).max(1);
         self.filter = None;
         self.resonators = None;
         self.since_fit = 0;
-        self.notch = Notch::new(e[10], e[11], cfg.sample_period_s);
+        self.notch = Notch::new(p.notch_omega, p.notch_q, cfg.sample_period_s);
         match self.source {
             SpectrumSource::Preset => self.build(&ResponseSpectrum::new(
-                &SeaState { hs_m, tp_s, gamma },
+                &SeaState {
+                    hs_m: p.hs_m,
+                    tp_s: p.tp_s,
+                    gamma: p.gamma,
+                },
                 &RaoTable::embedded_default(),
             )),
             SpectrumSource::Estimated => Ok(()),

@@ -74,6 +74,7 @@ impl Predictor for Lstm {
     const MODEL_IDENTIFIER: &'static str = "predictor_lstm";
     const DESCRIPTION: &'static str =
         "Barge heave/pitch predictor: the paper's LSTM (window 25 s, 5 s trajectory), hand-written forward pass";
+    type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
         let dir = ctx.resource_dir.ok_or_else(|| {

@@ -95,6 +95,7 @@ impl Predictor for LstmStream {
     const MODEL_IDENTIFIER: &'static str = "predictor_lstm_stream";
     const DESCRIPTION: &'static str =
         "Barge heave/pitch predictor: streaming LSTM (state carried, one step per sample, 5 s trajectory head), hand-written f32";
+    type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
         let dir = ctx.resource_dir.ok_or_else(|| {

@@ -41,10 +41,13 @@
 //! (`predictor_common::shaping`), for the salvage loop (`fmus/PREDICTORS.md`).
 #![deny(unsafe_code)]
 
+use fmi2_export::table::Var;
 use fmi2_export::{InstantiateContext, ModelError};
 use nalgebra::{DMatrix, DVector};
-use predictor_common::shaping::Notch;
-use predictor_common::{Config, InputChain, ParamSpec, Predictor, PredictorFmu};
+use predictor_common::shaping::{notch_parameters, Notch};
+use predictor_common::{
+    assumed_sea_parameters, numbered, parameter, Config, InputChain, Predictor, PredictorFmu,
+};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::{Jonswap, SeaState};
 
@@ -338,6 +341,69 @@ pub enum SpectrumSource {
     Estimated,
 }
 
+impl SpectrumSource {
+    /// The source the parameter `spectrum` selects (its range 0..=1 is declared; here: that it
+    /// is one of the two).
+    pub fn from_parameter(spectrum: f64) -> Result<Self, ModelError> {
+        match spectrum {
+            x if x == 0.0 => Ok(SpectrumSource::Preset),
+            x if x == 1.0 => Ok(SpectrumSource::Estimated),
+            x => Err(ModelError::Error(format!(
+                "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
+            ))),
+        }
+    }
+}
+
+/// The parameters choosing the motion spectrum of the predictors that model it (`spectrum`,
+/// `estimate_length`, `refit_period`), in this order, read into the fields `spectrum`,
+/// `estimate_length_s` and `refit_period_s` point at.
+pub fn spectrum_parameters<S>(
+    spectrum: fn(&mut S) -> &mut f64,
+    estimate_length_s: fn(&mut S) -> &mut f64,
+    refit_period_s: fn(&mut S) -> &mut f64,
+) -> [Var<S>; 3] {
+    [
+        parameter("spectrum")
+            .start(0.0)
+            .range(0.0, 1.0)
+            .bind_f64(spectrum)
+            .describe("0: JONSWAP(hs, tp, gamma) x RAOs; 1: estimated from the input (Welch over estimate_length, refitted every refit_period; not ready before)"),
+        parameter("estimate_length")
+            .unit("s")
+            .start(DEFAULT_ESTIMATE_LENGTH_S)
+            .range(60.0, 3600.0)
+            .bind_f64(estimate_length_s)
+            .describe("Input length the estimated spectrum uses (spectrum = 1)"),
+        parameter("refit_period")
+            .unit("s")
+            .start(DEFAULT_REFIT_PERIOD_S)
+            .range(1.0, 3600.0)
+            .bind_f64(refit_period_s)
+            .describe("Interval between refits of the estimated spectrum (spectrum = 1)"),
+    ]
+}
+
+/// Values of the Wiener predictor's own parameters ([`Wiener::extra_parameters`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Parameters {
+    /// Assumed JONSWAP sea: `hs` [m], `tp` [s], `gamma`.
+    pub hs_m: f64,
+    pub tp_s: f64,
+    pub gamma: f64,
+    /// `window` [s].
+    pub window_s: f64,
+    /// `spectrum`: 0 preset, 1 estimated ([`SpectrumSource::from_parameter`]).
+    pub spectrum: f64,
+    /// `estimate_length` [s].
+    pub estimate_length_s: f64,
+    /// `refit_period` [s].
+    pub refit_period_s: f64,
+    /// `notch_omega` [rad/s] (0 = off) and `notch_q`.
+    pub notch_omega: f64,
+    pub notch_q: f64,
+}
+
 /// The FMU's predictor: weights computed at `exit_initialization` from the parameters (preset
 /// spectrum), or from the input itself once `estimate_length` of it is held (estimated).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
@@ -386,58 +452,42 @@ impl Predictor for Wiener {
     const DESCRIPTION: &'static str =
         "Barge heave/pitch predictor: optimal finite-window linear (Wiener) predictor for the declared input chain (noise, Eq. 21), spectrum from JONSWAP x RAOs or estimated from the input";
 
-    fn extra_parameters() -> Vec<ParamSpec> {
-        let mut v = predictor_common::assumed_sea_parameters().to_vec();
-        v.extend([
-            ParamSpec {
-                name: "window",
-                unit: "s",
-                start: DEFAULT_WINDOW_S,
-                min: 0.1,
-                max: 120.0,
-                description: "Length of the history window the predictor uses",
-            },
-            ParamSpec {
-                name: "spectrum",
-                unit: "",
-                start: 0.0,
-                min: 0.0,
-                max: 1.0,
-                description: "0: JONSWAP(hs, tp, gamma) x RAOs; 1: estimated from the input (Welch over estimate_length, refitted every refit_period; not ready before)",
-            },
-            ParamSpec {
-                name: "estimate_length",
-                unit: "s",
-                start: DEFAULT_ESTIMATE_LENGTH_S,
-                min: 60.0,
-                max: 3600.0,
-                description: "Input length the estimated spectrum uses (spectrum = 1)",
-            },
-            ParamSpec {
-                name: "refit_period",
-                unit: "s",
-                start: DEFAULT_REFIT_PERIOD_S,
-                min: 1.0,
-                max: 3600.0,
-                description: "Interval between refits of the estimated spectrum (spectrum = 1)",
-            },
-        ]);
-        v.extend(predictor_common::shaping::notch_parameters());
-        v
+    type Extra = Parameters;
+
+    fn extra_parameters() -> Vec<Var<Parameters>> {
+        let window = parameter::<Parameters>("window")
+            .unit("s")
+            .start(DEFAULT_WINDOW_S)
+            .range(0.1, 120.0)
+            .bind_f64(|p| &mut p.window_s)
+            .describe("Length of the history window the predictor uses");
+        numbered(
+            assumed_sea_parameters::<Parameters>(
+                |p| &mut p.hs_m,
+                |p| &mut p.tp_s,
+                |p| &mut p.gamma,
+            )
+            .into_iter()
+            .chain([window])
+            .chain(spectrum_parameters::<Parameters>(
+                |p| &mut p.spectrum,
+                |p| &mut p.estimate_length_s,
+                |p| &mut p.refit_period_s,
+            ))
+            .chain(notch_parameters::<Parameters>(
+                |p| &mut p.notch_omega,
+                |p| &mut p.notch_q,
+            )),
+        )
     }
 
     fn load(_ctx: &InstantiateContext) -> Result<Self, ModelError> {
         Ok(Wiener::default())
     }
 
-    fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let e: [f64; 9] = cfg.extra.as_slice().try_into().map_err(|_| {
-            ModelError::Error(format!(
-                "predictor_wiener: expected 9 predictor parameters (extra_parameters), found {}",
-                cfg.extra.len()
-            ))
-        })?;
-        let [hs_m, tp_s, gamma, window_s, spectrum, est_s, refit_s, notch_omega, notch_q] = e;
+    fn configure(&mut self, cfg: &Config<Parameters>) -> Result<(), ModelError> {
+        let p = &cfg.extra;
+        let window_s = p.window_s;
         let n = ((window_s / cfg.sample_period_s).round() as usize).max(1);
         if n > 2000 {
             return Err(ModelError::Error(format!(
@@ -445,27 +495,23 @@ impl Predictor for Wiener {
                 cfg.sample_period_s
             )));
         }
-        self.source = match spectrum {
-            x if x == 0.0 => SpectrumSource::Preset,
-            x if x == 1.0 => SpectrumSource::Estimated,
-            x => {
-                return Err(ModelError::Error(format!(
-                "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
-            )))
-            }
-        };
+        self.source = SpectrumSource::from_parameter(p.spectrum)?;
         self.n = n;
         self.chain = cfg.chain;
         self.dt_s = cfg.sample_period_s;
         self.horizon_s = cfg.horizon_s;
-        self.est_len = ((est_s / cfg.sample_period_s).round() as usize).max(n);
-        self.refit_every = ((refit_s / cfg.sample_period_s).round() as usize).max(1);
+        self.est_len = ((p.estimate_length_s / cfg.sample_period_s).round() as usize).max(n);
+        self.refit_every = ((p.refit_period_s / cfg.sample_period_s).round() as usize).max(1);
         self.weights = None;
-        self.notch = Notch::new(notch_omega, notch_q, cfg.sample_period_s);
+        self.notch = Notch::new(p.notch_omega, p.notch_q, cfg.sample_period_s);
         match self.source {
             SpectrumSource::Preset => {
                 let rs = ResponseSpectrum::new(
-                    &SeaState { hs_m, tp_s, gamma },
+                    &SeaState {
+                        hs_m: p.hs_m,
+                        tp_s: p.tp_s,
+                        gamma: p.gamma,
+                    },
                     &RaoTable::embedded_default(),
                 );
                 self.fit(&rs)

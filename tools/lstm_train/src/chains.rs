@@ -48,18 +48,19 @@ pub const PREDICTORS: &[(&str, Build)] = &[
     ("lstm_stream", lstm_stream),
     // The AR FMU through the contract (it refuses noisy chains: listed as refused there).
     ("predictor_ar", |c| {
-        contract::<predictor_ar::Ar>(c, "fmus/predictor_ar", &[])
+        contract::<predictor_ar::Ar>(c, "fmus/predictor_ar", ())
     }),
 ];
 
 /// Any contract predictor `P` (its FMU code: `load` from its `resources/`, `configure` with the
 /// chain, `on_sample` and `predict` every sample), one instance per horizon. For a
-/// [`PREDICTORS`] entry: `("name", |c| contract::<my_crate::MyPredictor>(c, "fmus/my_crate", &[]))`;
-/// a refusal at `configure` (no model for the chain) gives `Ok(None)`.
+/// [`PREDICTORS`] entry: `("name", |c| contract::<my_crate::MyPredictor>(c, "fmus/my_crate", ()))`
+/// (`extra`: the values of the predictor's own parameters, `()` for none); a refusal at
+/// `configure` (no model for the chain) gives `Ok(None)`.
 pub fn contract<P: predictor_common::Predictor>(
     c: &Ctx,
     crate_dir: &str,
-    extra: &[f64],
+    extra: P::Extra,
 ) -> Result<Option<Box<dyn TrajectoryPredictor>>> {
     let res = c.root.join(crate_dir).join("resources");
     let ctx = fmi2_export::InstantiateContext {
@@ -80,7 +81,7 @@ pub fn contract<P: predictor_common::Predictor>(
             horizon_s: k as f64 * crate::data::DT_S,
             sample_period_s: crate::data::DT_S,
             chain: c.chain.input_chain(),
-            extra: extra.to_vec(),
+            extra: extra.clone(),
         };
         if p.configure(&cfg).is_err() {
             return Ok(None);
