@@ -230,11 +230,11 @@ impl<M: Model> Harness<M> {
         );
         let hit = msgs
             .iter()
-            .any(|m| m.status == want as c_int && needles.iter().all(|n| m.message.contains(n)));
+            .any(|m| m.status == want && needles.iter().all(|n| m.message.contains(n)));
         assert!(
             hit,
             "{case}: no {} message containing {needles:?}; got:\n  {}",
-            want.name(),
+            status_name(want),
             Self::dump(&msgs)
         );
     }
@@ -248,7 +248,7 @@ impl<M: Model> Harness<M> {
         assert!(
             ok,
             "{case}: expected fmi2OK, got {}; messages:\n  {}",
-            got.name(),
+            status_name(got),
             Self::dump(&msgs)
         );
         assert!(
@@ -256,7 +256,7 @@ impl<M: Model> Harness<M> {
             "{case}: a message was passed as format string"
         );
         assert!(
-            msgs.iter().all(|m| m.status < fmi2Discard as c_int),
+            msgs.iter().all(|m| m.status < fmi2Discard),
             "{case}: unexpected failure message:\n  {}",
             Self::dump(&msgs)
         );
@@ -312,7 +312,7 @@ impl<M: Model> Harness<M> {
         assert!(
             s == fmi2OK || s == fmi2Warning,
             "setup call {what} returned {}:\n  {}",
-            s.name(),
+            status_name(s),
             Self::dump(&self.take())
         );
     }
@@ -621,6 +621,11 @@ impl<M: Model> Harness<M> {
             })
             .collect()
     }
+}
+
+/// The C name of a status, for failure messages.
+fn status_name(s: fmi2Status) -> &'static str {
+    status_enumerator(s).unwrap_or("not an fmi2Status")
 }
 
 fn settable(causality: Causality, variability: Variability) -> bool {
@@ -1087,7 +1092,7 @@ pub fn instantiate_misuse<M: Model>(ctx: &Ctx) {
     let msgs = h.take();
     assert!(
         msgs.iter()
-            .any(|m| m.message.contains("fmuResourceLocation") && m.status >= fmi2Warning as c_int),
+            .any(|m| m.message.contains("fmuResourceLocation") && m.status >= fmi2Warning),
         "http resource URI: no message: {msgs:?}"
     );
     if !c.is_null() {
@@ -1844,7 +1849,7 @@ pub fn fmu_state_flipped_bytes<M: Model>(ctx: &Ctx) {
             r,
             fmi2Error,
             "byte {i} of {n} flipped: DeSerialize returned {}",
-            r.name()
+            status_name(r)
         );
         assert!(s.is_null(), "byte {i} flipped: a state was returned");
         h.take();

@@ -86,6 +86,7 @@ pub fn refuse<M: Model>(inst: &mut Instance<M>, f: Func) {
 }
 
 /// Map a failure to a status, log it, update the state.
+#[allow(non_upper_case_globals)] // the C enumerator names as patterns
 pub fn fail<M: Model>(inst: &mut Instance<M>, f: Func, e: Fail) -> fmi2Status {
     let msg = format!("{}: {}", f.name(), e.msg);
     inst.log.message(e.status, status_category(e.status), &msg);

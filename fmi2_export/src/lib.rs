@@ -20,9 +20,10 @@ pub mod log;
 pub mod model;
 pub mod resource;
 pub mod state;
-pub mod types;
 pub mod uri;
 
+/// The FMI 2.0 C types ([`fmi2_sys`]), under the name the export macro and models use.
+pub use fmi2_sys as types;
 pub use model::*;
 pub use state::{Func, State};
 

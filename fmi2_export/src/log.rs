@@ -32,13 +32,15 @@ pub fn level_status(level: LogLevel) -> fmi2Status {
 }
 
 /// The standard category for messages of a status (`logStatusError`, ...; `logEvents` for OK).
+#[allow(non_upper_case_globals)] // the C enumerator names as patterns
 pub fn status_category(status: fmi2Status) -> &'static str {
     match status {
-        fmi2OK | fmi2Pending => "logEvents",
         fmi2Warning => "logStatusWarning",
         fmi2Discard => "logStatusDiscard",
         fmi2Error => "logStatusError",
         fmi2Fatal => "logStatusFatal",
+        // fmi2OK, fmi2Pending (this layer produces no other value)
+        _ => "logEvents",
     }
 }
 

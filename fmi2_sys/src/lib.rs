@@ -1,12 +1,17 @@
 //! FMI 2.0 C types, exactly as `fmi2TypesPlatform.h` and `fmi2FunctionTypes.h` (FMI 2.0.x,
-//! standard header set) define them for the "default" platform.
+//! standard header set) define them for the "default" platform: type aliases, the
+//! enumerators as constants, the callback struct and every `fmi2XxxTYPE` function type.
+//!
+//! Both sides of the C boundary use these: the FMU export layer (`fmi2_export`, which checks
+//! every symbol it emits against the function types) and the master's importer (which loads
+//! symbols of these types with `libloading`).
 //!
 //! The names keep the C spelling so that a reader can hold this file next to the headers.
-//! Enumerations the *importer* passes in (`fmi2Type`, `fmi2StatusKind`) are plain `c_int`
-//! aliases with constants: an out-of-range value from C must be a checked error, not undefined
-//! behaviour. [`fmi2Status`] is a `#[repr(C)]` enum because this crate only ever *produces* it;
-//! an importer reading a status from a foreign FMU should read a `c_int` and use
-//! [`fmi2Status::from_raw`].
+//! The C enumerations (`fmi2Status`, `fmi2Type`, `fmi2StatusKind`) are plain `c_int` aliases
+//! with constants, not Rust enums: a value read from the other side of the boundary (a status
+//! returned by a foreign FMU, a kind passed by a foreign importer) may be out of range, and
+//! that must be a checked error, not undefined behaviour. [`status_enumerator`] names a status.
+#![forbid(unsafe_code)]
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
 use std::os::raw::{c_char, c_double, c_int, c_uint, c_void};
@@ -42,45 +47,34 @@ pub const fmi2TypesPlatform: &std::ffi::CStr = c"default";
 /// `fmi2Version` string returned by `fmi2GetVersion`.
 pub const fmi2Version: &std::ffi::CStr = c"2.0";
 
-/// `typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status`.
-///
-/// Ordered by severity, so `max` gives the worse of two statuses.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum fmi2Status {
-    fmi2OK = 0,
-    fmi2Warning = 1,
-    fmi2Discard = 2,
-    fmi2Error = 3,
-    fmi2Fatal = 4,
-    fmi2Pending = 5,
-}
-pub use fmi2Status::*;
+/// `typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status`,
+/// as the C `int` it is. The enumerators are ordered by severity (Pending aside), so `max` of
+/// two statuses is the worse one.
+pub type fmi2Status = c_int;
+/// `fmi2OK` enumerator.
+pub const fmi2OK: fmi2Status = 0;
+/// `fmi2Warning` enumerator.
+pub const fmi2Warning: fmi2Status = 1;
+/// `fmi2Discard` enumerator.
+pub const fmi2Discard: fmi2Status = 2;
+/// `fmi2Error` enumerator.
+pub const fmi2Error: fmi2Status = 3;
+/// `fmi2Fatal` enumerator.
+pub const fmi2Fatal: fmi2Status = 4;
+/// `fmi2Pending` enumerator.
+pub const fmi2Pending: fmi2Status = 5;
 
-impl fmi2Status {
-    /// The status for a C `int`, `None` for a value outside 0..=5.
-    pub fn from_raw(v: c_int) -> Option<fmi2Status> {
-        Some(match v {
-            0 => fmi2OK,
-            1 => fmi2Warning,
-            2 => fmi2Discard,
-            3 => fmi2Error,
-            4 => fmi2Fatal,
-            5 => fmi2Pending,
-            _ => return None,
-        })
-    }
-    /// The C enumerator name, e.g. `"fmi2Error"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            fmi2OK => "fmi2OK",
-            fmi2Warning => "fmi2Warning",
-            fmi2Discard => "fmi2Discard",
-            fmi2Error => "fmi2Error",
-            fmi2Fatal => "fmi2Fatal",
-            fmi2Pending => "fmi2Pending",
-        }
-    }
+/// The C enumerator name of a status (`"fmi2Error"`), `None` for a value outside 0..=5.
+pub fn status_enumerator(s: fmi2Status) -> Option<&'static str> {
+    Some(match s {
+        fmi2OK => "fmi2OK",
+        fmi2Warning => "fmi2Warning",
+        fmi2Discard => "fmi2Discard",
+        fmi2Error => "fmi2Error",
+        fmi2Fatal => "fmi2Fatal",
+        fmi2Pending => "fmi2Pending",
+        _ => return None,
+    })
 }
 
 /// `typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type`, as the C `int` it is.
@@ -135,8 +129,8 @@ pub struct fmi2CallbackFunctions {
 }
 
 // ---- Function types of fmi2FunctionTypes.h (common + Co-Simulation) -------------------------
-// The export macro checks every symbol it emits against these, and an importer can use them
-// with `libloading`.
+// The export layer checks every symbol it emits against these; the importer loads symbols of
+// these types.
 
 /// `fmi2GetTypesPlatformTYPE`.
 pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
