@@ -4,15 +4,14 @@
 //! [`export_fmu!`] behind its `export` cargo feature; this crate supplies every FMI 2.0 function
 //! ([`abi`]), the state machine ([`state`]), the guard ([`guard`]: null/state/argument checks,
 //! `catch_unwind`), logging ([`log`]) and FMU state get/set/serialise ([`instance`]).
-//! [`conformance_tests!`] generates in-process misuse tests through the same [`abi`] functions.
+//! The in-process misuse tests that drive these [`abi`] functions are the `fmi2_conformance`
+//! crate's `conformance_tests!`.
 //!
 //! Values live in a [`Values`] store indexed by value reference (dense per type, 0..n), so the
 //! variable table in [`Model::description`] is the single source of truth for value references,
 //! start values, units and the generated `modelDescription.xml`.
 
 pub mod abi;
-#[doc(hidden)]
-pub mod conformance;
 pub mod describe;
 pub mod guard;
 pub mod instance;
@@ -365,81 +364,5 @@ macro_rules! export_fmu {
                 let _: fmi2GetStringStatusTYPE = fmi2GetStringStatus;
             };
         }
-    };
-}
-
-/// Generate the in-process FMI conformance and misuse tests for a model type.
-///
-/// ```ignore
-/// #[cfg(test)]
-/// fmi2_export::conformance_tests!(MyModel);
-/// // or, with resources somewhere other than `<crate>/resources`:
-/// #[cfg(test)]
-/// fmi2_export::conformance_tests!(MyModel, resources = concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
-/// ```
-///
-/// Expands to a module `fmi2_conformance` of `#[test]` functions, each calling a function of
-/// [`conformance`] that drives the [`abi`] functions with a recording logger and asserts the
-/// returned status and the logged message of every misuse case (see README.md for the list).
-/// The model must instantiate and initialise with its declared start values and the given
-/// resource directory (`<crate>/resources` by default, passed only if it exists).
-#[macro_export]
-macro_rules! conformance_tests {
-    ($model:ty) => {
-        $crate::conformance_tests!(
-            $model,
-            resources = concat!(env!("CARGO_MANIFEST_DIR"), "/resources")
-        );
-    };
-    ($model:ty, resources = $res:expr) => {
-        #[cfg(test)]
-        #[allow(non_snake_case)]
-        mod fmi2_conformance {
-            #[allow(unused_imports)]
-            use super::*;
-            type M = $model;
-            fn ctx() -> $crate::conformance::Ctx {
-                $crate::conformance::Ctx::new($res)
-            }
-            $crate::__conformance_cases!(
-                null_instance_every_function,
-                null_arrays_with_nvr,
-                nvr_zero_with_null_arrays_is_ok,
-                unknown_value_references,
-                state_table,
-                instantiate_misuse,
-                non_finite_real_inputs,
-                setting_what_cannot_be_set,
-                do_step_arguments,
-                calls_after_terminate,
-                calls_after_error,
-                fatal_instance_accepts_only_free,
-                refused_capabilities,
-                status_functions,
-                debug_logging,
-                fmu_state_round_trip,
-                fmu_state_misuse,
-                fmu_state_flipped_bytes,
-                deserialize_ignores_stale_pointer,
-                start_values,
-                value_references_unique,
-                outputs_depend_on_inputs_only,
-                full_sequence_and_reset
-            );
-        }
-    };
-}
-
-/// Helper of [`conformance_tests!`]: one `#[test]` per conformance function.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __conformance_cases {
-    ($($name:ident),* $(,)?) => {
-        $(
-            #[test]
-            fn $name() {
-                $crate::conformance::$name::<M>(&ctx());
-            }
-        )*
     };
 }

@@ -3,16 +3,15 @@
 
 mod common;
 
-fmi2_export::conformance_tests!(
+fmi2_conformance::conformance_tests!(
     common::Lag,
     resources = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/resources")
 );
 
 #[test]
 fn case_count_is_documented() {
-    let ctx =
-        fmi2_export::conformance::Ctx::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/resources"));
-    let n = fmi2_export::conformance::run_all::<common::Lag>(&ctx);
+    let ctx = fmi2_conformance::Ctx::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/resources"));
+    let n = fmi2_conformance::run_all::<common::Lag>(&ctx);
     let readme = include_str!("../README.md");
     assert!(
         readme.contains(&format!("**{n}** misuse and conformance cases")),

@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
+use fmi2_conformance::{state_of, Ctx, Harness};
 use fmi2_export::abi;
-use fmi2_export::conformance::{Ctx, Harness};
 use fmi2_export::types::*;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, State, Values};
 use modeldesc::{Builder, Causality as C, ModelDescription, Variability as V};
@@ -178,7 +178,7 @@ fn panic_in_do_step_is_fatal_logged_and_the_host_survives() {
                 "poisoned",
             ],
         );
-        assert_eq!(abi::state_of::<Bad<PanicStep>>(c), Some(State::Fatal));
+        assert_eq!(state_of::<Bad<PanicStep>>(c), Some(State::Fatal));
         h.check(
             "step after fatal",
             abi::do_step::<Bad<PanicStep>>(c, 0.1, 0.1, fmi2True),
@@ -284,7 +284,7 @@ fn model_discard_gives_step_failed_and_status_queries_work() {
             fmi2Discard,
             &["fmi2DoStep", "solver did not converge"],
         );
-        assert_eq!(abi::state_of::<M>(c), Some(State::StepFailed));
+        assert_eq!(state_of::<M>(c), Some(State::StepFailed));
         let mut t = -1.0;
         h.check_ok(
             "last successful time",
@@ -328,7 +328,7 @@ fn model_error_and_fatal_map_to_status_and_state() {
             fmi2Error,
             &["fmi2ExitInitializationMode", "\"mass\"", "expected > 0"],
         );
-        assert_eq!(abi::state_of::<Bad<ErrorInit>>(c), Some(State::Error));
+        assert_eq!(state_of::<Bad<ErrorInit>>(c), Some(State::Error));
     }
     h.free(c);
     let h = Harness::<Bad<FatalStep>>::new(&ctx());
@@ -340,7 +340,7 @@ fn model_error_and_fatal_map_to_status_and_state() {
             fmi2Fatal,
             &["internal state corrupt"],
         );
-        assert_eq!(abi::state_of::<Bad<FatalStep>>(c), Some(State::Fatal));
+        assert_eq!(state_of::<Bad<FatalStep>>(c), Some(State::Fatal));
         abi::free_instance::<Bad<FatalStep>>(c);
     }
 }
@@ -412,7 +412,7 @@ fn model_warning_gives_fmi2_warning_and_is_logged_only_when_enabled() {
         let msgs = h.take();
         let warned = msgs
             .iter()
-            .any(|m| m.status == fmi2Warning as i32 && m.message.contains("much longer than tau"));
+            .any(|m| m.status == fmi2Warning && m.message.contains("much longer than tau"));
         assert_eq!(warned, on, "logging {on}: {msgs:?}");
         h.free(c);
     }

@@ -23,7 +23,7 @@
 #![no_main]
 
 use fmi2_export::abi;
-use fmi2_export::conformance::{Ctx, Harness};
+use fmi2_conformance::{Ctx, Harness};
 use fmi2_export::types::*;
 use fmi2_export::Model;
 use libfuzzer_sys::arbitrary::Unstructured;
@@ -186,9 +186,8 @@ fn cstring(u: &mut Unstructured) -> CString {
 }
 
 fn status_ok(s: fmi2Status) {
-    // A status from in-process Rust is a valid enum by construction; the check keeps the
-    // property explicit (and catches a future change to a raw c_int).
-    assert!((s as i32) >= 0 && (s as i32) <= 5, "status out of range");
+    // fmi2Status is the C int: every value the layer returns must be one of the enumerators.
+    assert!(status_enumerator(s).is_some(), "status {s} out of range");
 }
 
 struct Run<'h, M: Model> {

@@ -16,7 +16,7 @@
 #![no_main]
 
 use fmi2_export::abi;
-use fmi2_export::conformance::{Ctx, Harness};
+use fmi2_conformance::{Ctx, Harness};
 use fmi2_export::types::*;
 use fmi2_export::Model;
 use fmi2_export::State;

@@ -47,10 +47,7 @@ pub use step::{cancel_step, do_step};
 
 use crate::instance::Instance;
 use crate::model::Model;
-use crate::state::State;
-use crate::types::fmi2Component;
 use crate::types::fmi2OK;
-use std::path::PathBuf;
 
 /// Log a `logEvents` message, formatting it only if it will be forwarded.
 fn event<M: Model>(inst: &mut Instance<M>, msg: impl FnOnce() -> String) {
@@ -58,26 +55,4 @@ fn event<M: Model>(inst: &mut Instance<M>, msg: impl FnOnce() -> String) {
         let m = msg();
         inst.log.message(fmi2OK, "logEvents", &m);
     }
-}
-// ---- test support ----------------------------------------------------------------------------
-
-/// Force an instance into `state` (conformance tests reach states such as StepInProgress this
-/// way; never used on the ABI paths). No effect on a null `c`.
-#[doc(hidden)]
-pub unsafe fn force_state<M: Model>(c: fmi2Component, state: State) {
-    if let Some(inst) = unsafe { (c as *mut Instance<M>).as_mut() } {
-        inst.state = state;
-    }
-}
-
-/// The state of an instance (`None` for a null `c`).
-#[doc(hidden)]
-pub unsafe fn state_of<M: Model>(c: fmi2Component) -> Option<State> {
-    unsafe { (c as *const Instance<M>).as_ref() }.map(|i| i.state)
-}
-
-/// The resource directory an instance was given.
-#[doc(hidden)]
-pub unsafe fn resource_dir_of<M: Model>(c: fmi2Component) -> Option<PathBuf> {
-    unsafe { (c as *const Instance<M>).as_ref() }.and_then(|i| i.resource_dir.clone())
 }

@@ -14,7 +14,7 @@ pub mod restore;
 pub use fmu::BargeMotion;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(BargeMotion);
+fmi2_conformance::conformance_tests!(BargeMotion);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(BargeMotion);

@@ -4,7 +4,7 @@
 //! instead of allocating gigabytes on the next step.
 
 use barge_motion::fmu::{BargeMotion, Source};
-use fmi2_export::conformance::{deserialize_altered, Ctx};
+use fmi2_conformance::{deserialize_altered, Ctx};
 use fmi2_export::types::{fmi2Error, fmi2OK, fmi2Status};
 
 fn ctx() -> Ctx {

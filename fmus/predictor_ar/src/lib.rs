@@ -147,7 +147,7 @@ mod tests {
 }
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(ArFmu);
+fmi2_conformance::conformance_tests!(ArFmu);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(ArFmu);

@@ -250,7 +250,7 @@ impl Predictor for Kalman {
 pub type KalmanFmu = PredictorFmu<Kalman>;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(KalmanFmu);
+fmi2_conformance::conformance_tests!(KalmanFmu);
 
 #[cfg(test)]
 mod tests {

@@ -154,7 +154,7 @@ impl Predictor for Lstm {
 pub type LstmFmu = PredictorFmu<Lstm>;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(LstmFmu);
+fmi2_conformance::conformance_tests!(LstmFmu);
 
 #[cfg(test)]
 mod tests {

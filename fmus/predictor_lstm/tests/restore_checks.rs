@@ -3,7 +3,7 @@
 //! shape is refused by `fmi2DeSerializeFMUstate` with fmi2Error, through the same bounds the
 //! weights file passes at instantiation.
 
-use fmi2_export::conformance::{deserialize_altered, Ctx};
+use fmi2_conformance::{deserialize_altered, Ctx};
 use fmi2_export::types::{fmi2Error, fmi2OK};
 use predictor_lstm::LstmFmu;
 use std::sync::Arc;

@@ -185,7 +185,7 @@ pub fn read_set(path: &std::path::Path) -> Result<(SetChain, StreamNet), ModelEr
 pub type LstmStreamFmu = PredictorFmu<LstmStream>;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(LstmStreamFmu);
+fmi2_conformance::conformance_tests!(LstmStreamFmu);
 
 #[cfg(test)]
 mod tests {

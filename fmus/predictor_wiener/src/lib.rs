@@ -514,7 +514,7 @@ impl Predictor for Wiener {
 pub type WienerFmu = PredictorFmu<Wiener>;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(WienerFmu);
+fmi2_conformance::conformance_tests!(WienerFmu);
 
 #[cfg(test)]
 mod tests {

@@ -21,7 +21,7 @@ pub mod stepper;
 pub use fmu::SahcCylinder;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(SahcCylinder);
+fmi2_conformance::conformance_tests!(SahcCylinder);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(SahcCylinder);

@@ -18,7 +18,7 @@ pub use fmu::SensorFilter;
 pub use sensor::{Estimator, Sensor, SensorParams};
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(SensorFilter);
+fmi2_conformance::conformance_tests!(SensorFilter);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(SensorFilter);

@@ -15,7 +15,7 @@ pub use fmu::SlingSet;
 pub use physics::{tensions, Loads, Params, Pose};
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(SlingSet);
+fmi2_conformance::conformance_tests!(SlingSet);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(SlingSet);

@@ -13,7 +13,7 @@ pub mod stepper;
 pub use fmu::WreckDynamics;
 
 #[cfg(test)]
-fmi2_export::conformance_tests!(WreckDynamics);
+fmi2_conformance::conformance_tests!(WreckDynamics);
 
 #[cfg(feature = "export")]
 fmi2_export::export_fmu!(WreckDynamics);
