@@ -17,6 +17,11 @@
 //! This is test code: it asserts (panics) on failure, which is its job.
 // The harness takes `fmi2Component`s as plain pointers: it is test support, and every
 // component it is handed is one it created itself.
+// No unwrap, expect or unchecked indexing: a failed check is an assert with a message.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 #![allow(clippy::missing_safety_doc, clippy::not_unsafe_ptr_arg_deref)]
 
 pub mod call;

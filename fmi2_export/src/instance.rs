@@ -148,7 +148,7 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
     lb.copy_from_slice(head(gend..gend + 8)?);
     let body_len = u64::from_le_bytes(lb);
     let sum = head(gend + 8..gend + 40)?;
-    let body = &bytes[(gend + 40).min(bytes.len())..];
+    let body = bytes.get((gend + 40).min(bytes.len())..).unwrap_or(&[]);
     if g != guid.as_bytes() {
         return Err(format!(
             "serialized state belongs to FMU GUID {}, this FMU is {guid}",
@@ -167,7 +167,7 @@ pub fn deserialize_snapshot<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapsh
             body.len() as u64 - body_len
         ));
     }
-    if sha256(&[&bytes[..gend + 8], body]) != sum {
+    if sha256(&[head(0..gend + 8)?, body]) != sum {
         return Err("serialized state is damaged: checksum (SHA-256) mismatch".into());
     }
     let (s, rest): (Snapshot<M>, &[u8]) =

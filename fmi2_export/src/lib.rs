@@ -11,6 +11,12 @@
 //! variable table in [`Model::description`] is the single source of truth for value references,
 //! start values, units and the generated `modelDescription.xml`.
 
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
+
 pub mod abi;
 pub mod describe;
 pub mod guard;

@@ -28,6 +28,16 @@ pub struct Values {
     pub strings: Vec<String>,
 }
 
+/// Write `x` at slot `i`, growing `slots` with `fill` up to it first.
+fn put_at<T: Clone>(slots: &mut Vec<T>, i: usize, fill: T, x: T) {
+    if slots.len() <= i {
+        slots.resize(i + 1, fill);
+    }
+    if let Some(s) = slots.get_mut(i) {
+        *s = x;
+    }
+}
+
 impl Values {
     /// Read a Real by value reference; NaN for an undeclared vr (never panics). [`Values::get_real`]
     /// tells the two apart.
@@ -90,28 +100,21 @@ impl Values {
             let i = sv.value_reference as usize;
             match &sv.kind {
                 VarKind::Real { start, .. } => {
-                    if v.reals.len() <= i {
-                        v.reals.resize(i + 1, 0.0);
-                    }
-                    v.reals[i] = start.unwrap_or(0.0);
+                    put_at(&mut v.reals, i, 0.0, start.unwrap_or(0.0));
                 }
                 VarKind::Integer { start, .. } => {
-                    if v.integers.len() <= i {
-                        v.integers.resize(i + 1, 0);
-                    }
-                    v.integers[i] = start.unwrap_or(0);
+                    put_at(&mut v.integers, i, 0, start.unwrap_or(0));
                 }
                 VarKind::Boolean { start } => {
-                    if v.booleans.len() <= i {
-                        v.booleans.resize(i + 1, false);
-                    }
-                    v.booleans[i] = start.unwrap_or(false);
+                    put_at(&mut v.booleans, i, false, start.unwrap_or(false));
                 }
                 VarKind::String { start } => {
-                    if v.strings.len() <= i {
-                        v.strings.resize(i + 1, String::new());
-                    }
-                    v.strings[i] = start.clone().unwrap_or_default();
+                    put_at(
+                        &mut v.strings,
+                        i,
+                        String::new(),
+                        start.clone().unwrap_or_default(),
+                    );
                 }
             }
         }

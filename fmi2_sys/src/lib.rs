@@ -11,6 +11,11 @@
 //! with constants, not Rust enums: a value read from the other side of the boundary (a status
 //! returned by a foreign FMU, a kind passed by a foreign importer) may be out of range, and
 //! that must be a checked error, not undefined behaviour. [`status_enumerator`] names a status.
+// No unwrap, expect or unchecked indexing outside tests (the types are used on both sides of the C ABI).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 #![forbid(unsafe_code)]
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 

@@ -197,7 +197,9 @@ pub fn fmu_state_flipped_bytes<M: Model>(ctx: &Ctx) {
     let c = h.in_state(State::StepComplete);
     for i in at {
         let mut b = good.clone();
-        b[i] ^= 0x41;
+        if let Some(x) = b.get_mut(i) {
+            *x ^= 0x41; // i < n
+        }
         let mut s: fmi2FMUstate = null_mut();
         let r = unsafe {
             abi::de_serialize_fmu_state::<M>(c, b.as_ptr() as *const fmi2Byte, n, &mut s)
