@@ -20,6 +20,7 @@ pub mod log;
 pub mod model;
 pub mod resource;
 pub mod state;
+pub mod stepping;
 pub mod types;
 pub mod uri;
 

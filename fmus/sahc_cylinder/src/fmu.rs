@@ -93,7 +93,7 @@ impl SahcCylinder {
         dt_s: f64,
         t0_s: f64,
     ) -> Self {
-        let ratio = ((pid.period_s / dt_s).round() as u64).max(1);
+        let ratio = crate::policy::sample_ratio(pid.period_s, dt_s);
         SahcCylinder {
             params,
             pid,
@@ -140,13 +140,8 @@ impl SahcCylinder {
                     g
                 }
             };
-            // a sample at every grid point n with n mod ratio = 0 (the division only once the
-            // next multiple after the last sample is reached)
-            let due = match self.last_sample {
-                Some(last) => s.start_n >= last + self.ratio && s.start_n % self.ratio == 0,
-                None => s.start_n % self.ratio == 0,
-            };
-            if self.params.mode == Mode::Active && s.at_grid && due {
+            let mode = self.params.mode;
+            if crate::policy::sample_due(mode, s.at_grid, s.start_n, self.last_sample, self.ratio) {
                 pid_sample(&self.pid, &mut self.pid_state, x_ref, self.state.x_m);
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;

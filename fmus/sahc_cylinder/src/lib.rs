@@ -4,6 +4,7 @@
 //!
 //! * [`physics`] — plant parameters, state, Eqs. 15–19, RK4 step, the Eq. 3 transform (pure).
 //! * [`controller`] — the sampled PID with anti-windup (pure).
+//! * [`policy`] — when the PID samples, which modes integrate, the clamp after a step.
 //! * [`stepper`] — the fixed internal grid `t0 + n·dt` with partial last sub-steps.
 //! * [`fmu`] — the FMI variable table and `fmi2_export::Model` implementation.
 //!
@@ -16,6 +17,7 @@ pub mod analysis;
 pub mod controller;
 pub mod fmu;
 pub mod physics;
+pub mod policy;
 pub mod stepper;
 
 pub use fmu::SahcCylinder;

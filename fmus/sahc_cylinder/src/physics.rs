@@ -25,6 +25,8 @@
 //!
 //! Units: SI throughout (m, s, kg, N, Pa, m³, m³/s).
 
+use crate::policy;
+use fmi2_export::stepping::{rk4, Derivative, Rk4Sum, StateVector};
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity used to turn the paper's tonnes into newtons [m/s²].
@@ -239,13 +241,16 @@ impl State {
             p2_pa: p12,
         }
     }
+}
+
+impl StateVector for State {
     #[inline(always)]
-    fn axpy(&self, a: f64, d: &State) -> State {
+    fn zip_map<const K: usize>(&self, o: [&Self; K], f: impl Fn(f64, [f64; K]) -> f64) -> Self {
         State {
-            x_m: self.x_m + a * d.x_m,
-            v_m_s: self.v_m_s + a * d.v_m_s,
-            p1_pa: self.p1_pa + a * d.p1_pa,
-            p2_pa: self.p2_pa + a * d.p2_pa,
+            x_m: f(self.x_m, o.map(|s| s.x_m)),
+            v_m_s: f(self.v_m_s, o.map(|s| s.v_m_s)),
+            p1_pa: f(self.p1_pa, o.map(|s| s.p1_pa)),
+            p2_pa: f(self.p2_pa, o.map(|s| s.p2_pa)),
         }
     }
 }
@@ -452,7 +457,8 @@ pub fn derivatives_gas(p: &Params, s: &State, tension_n: f64, x_v_m: f64, p_gas_
 }
 
 /// One classical RK4 step of length `h_s` with tension and valve opening held (ZOH), followed
-/// by the cavitation clamp P ≥ p_min. In `Locked` mode the state is returned unchanged.
+/// by the cavitation clamp P ≥ p_min. In `Locked` mode the state is returned unchanged
+/// (both rules: [`crate::policy`]).
 pub fn rk4_step(p: &Params, s: &State, tension_n: f64, x_v_m: f64, h_s: f64) -> State {
     rk4_step_gas(p, s, tension_n, x_v_m, h_s, &GasExpansion::at(p, s.x_m))
 }
@@ -552,8 +558,16 @@ impl<'a> HeldRhs<'a> {
     }
 }
 
+impl Derivative<State> for HeldRhs<'_> {
+    #[inline(always)]
+    fn derivative(&mut self, _t_s: f64, y: &State) -> State {
+        self.eval(y)
+    }
+}
+
 /// [`rk4_step`] with Eq. 15 evaluated through `gas` (an expansion about a nearby displacement,
-/// kept by the FMU across sub-steps) and the right-hand side of [`HeldRhs`].
+/// kept by the FMU across sub-steps) and the right-hand side of [`HeldRhs`]; the step is the
+/// shared [`fmi2_export::stepping::rk4`] ([`Rk4Sum::Paired`]).
 pub fn rk4_step_gas(
     p: &Params,
     s: &State,
@@ -562,26 +576,12 @@ pub fn rk4_step_gas(
     h_s: f64,
     gas: &GasExpansion,
 ) -> State {
-    if p.mode == Mode::Locked {
+    if !policy::integrates(p.mode) {
         return *s;
     }
     let rhs = HeldRhs::new(p, gas, tension_n, x_v_m);
-    let k1 = rhs.eval(s);
-    let k2 = rhs.eval(&s.axpy(0.5 * h_s, &k1));
-    let k3 = rhs.eval(&s.axpy(0.5 * h_s, &k2));
-    let k4 = rhs.eval(&s.axpy(h_s, &k3));
-    let h6 = h_s / 6.0;
-    let mut n = State {
-        x_m: s.x_m + h6 * (k1.x_m + 2.0 * (k2.x_m + k3.x_m) + k4.x_m),
-        v_m_s: s.v_m_s + h6 * (k1.v_m_s + 2.0 * (k2.v_m_s + k3.v_m_s) + k4.v_m_s),
-        p1_pa: s.p1_pa + h6 * (k1.p1_pa + 2.0 * (k2.p1_pa + k3.p1_pa) + k4.p1_pa),
-        p2_pa: s.p2_pa + h6 * (k1.p2_pa + 2.0 * (k2.p2_pa + k3.p2_pa) + k4.p2_pa),
-    };
-    if p.mode == Mode::Active {
-        n.p1_pa = n.p1_pa.max(p.p_min_pa);
-        n.p2_pa = n.p2_pa.max(p.p_min_pa);
-    }
-    n
+    let n = rk4(0.0, s, h_s, Rk4Sum::Paired, rhs);
+    policy::clamp_after_step(p, n)
 }
 
 /// Hydraulic power drawn from the supply, P_s·q_supply [W] (0 unless active).

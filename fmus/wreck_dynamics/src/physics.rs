@@ -12,6 +12,7 @@
 //! Gravity, buoyancy F_b and the static sling preloads cancel in the static balance, so they do
 //! not appear. Heave is upward positive; pitch positive raises the +x end (paper Eq. 3).
 
+use fmi2_export::stepping::{rk4, Rk4Sum, StateVector};
 use serde::{Deserialize, Serialize};
 
 /// Wreck parameters.
@@ -134,13 +135,14 @@ pub struct State {
     pub pitch_rate_rad_s: f64,
 }
 
-impl State {
-    fn axpy(&self, a: f64, d: &State) -> State {
+impl StateVector for State {
+    #[inline(always)]
+    fn zip_map<const K: usize>(&self, o: [&Self; K], f: impl Fn(f64, [f64; K]) -> f64) -> Self {
         State {
-            heave_m: self.heave_m + a * d.heave_m,
-            pitch_rad: self.pitch_rad + a * d.pitch_rad,
-            heave_rate_m_s: self.heave_rate_m_s + a * d.heave_rate_m_s,
-            pitch_rate_rad_s: self.pitch_rate_rad_s + a * d.pitch_rate_rad_s,
+            heave_m: f(self.heave_m, o.map(|s| s.heave_m)),
+            pitch_rad: f(self.pitch_rad, o.map(|s| s.pitch_rad)),
+            heave_rate_m_s: f(self.heave_rate_m_s, o.map(|s| s.heave_rate_m_s)),
+            pitch_rate_rad_s: f(self.pitch_rate_rad_s, o.map(|s| s.pitch_rate_rad_s)),
         }
     }
 }
@@ -166,39 +168,18 @@ pub fn rk4_step(p: &Params, s: &State, force_n: f64, moment_n_m: f64, h_s: f64) 
 }
 
 /// One RK4 step with the loads evaluated from the state at each stage (`loads(&State) ->
-/// (force, moment)`), e.g. locked slings `(−9k_s·z, −k_sΣx²·θ)` for a monolithic run.
+/// (force, moment)`), e.g. locked slings `(−9k_s·z, −k_sΣx²·θ)` for a monolithic run. The
+/// step is the shared [`fmi2_export::stepping::rk4`] ([`Rk4Sum::InOrder`]).
 pub fn rk4_step_with<F: FnMut(&State) -> (f64, f64)>(
     p: &Params,
     s: &State,
     h_s: f64,
     mut loads: F,
 ) -> State {
-    let f = |st: &State, l: (f64, f64)| derivatives(p, st, l.0, l.1);
-    let k1 = f(s, loads(s));
-    let s2 = s.axpy(0.5 * h_s, &k1);
-    let k2 = f(&s2, loads(&s2));
-    let s3 = s.axpy(0.5 * h_s, &k2);
-    let k3 = f(&s3, loads(&s3));
-    let s4 = s.axpy(h_s, &k3);
-    let k4 = f(&s4, loads(&s4));
-    State {
-        heave_m: s.heave_m
-            + h_s / 6.0 * (k1.heave_m + 2.0 * k2.heave_m + 2.0 * k3.heave_m + k4.heave_m),
-        pitch_rad: s.pitch_rad
-            + h_s / 6.0 * (k1.pitch_rad + 2.0 * k2.pitch_rad + 2.0 * k3.pitch_rad + k4.pitch_rad),
-        heave_rate_m_s: s.heave_rate_m_s
-            + h_s / 6.0
-                * (k1.heave_rate_m_s
-                    + 2.0 * k2.heave_rate_m_s
-                    + 2.0 * k3.heave_rate_m_s
-                    + k4.heave_rate_m_s),
-        pitch_rate_rad_s: s.pitch_rate_rad_s
-            + h_s / 6.0
-                * (k1.pitch_rate_rad_s
-                    + 2.0 * k2.pitch_rate_rad_s
-                    + 2.0 * k3.pitch_rate_rad_s
-                    + k4.pitch_rate_rad_s),
-    }
+    rk4(0.0, s, h_s, Rk4Sum::InOrder, |_, y: &State| {
+        let (force_n, moment_n_m) = loads(y);
+        derivatives(p, y, force_n, moment_n_m)
+    })
 }
 
 /// Kinetic energy ½k_add·m·ż² + ½k_add·I·θ̇² [J].

@@ -1,0 +1,106 @@
+//! The SAHC's sub-step policy: which sub-steps sample the PID, which modes integrate, and the
+//! cavitation clamp after a step. One implementation, called by the FMU's stepping
+//! ([`crate::SahcCylinder::advance_to_reference`], [`crate::physics::rk4_step_gas`]) and by any
+//! reference that integrates the cylinders' [`crate::physics`] under its own integrator, so
+//! both apply the same rules:
+//!
+//! * the PID runs in [`Mode::Active`] only, sampled at every grid point `n` with
+//!   `n mod ratio = 0`, `ratio = round(controller_period / internal_step)` (≥ 1), once per
+//!   point, its output held (ZOH) in between;
+//! * [`Mode::Locked`] does not integrate: the piston stays where it is;
+//! * in [`Mode::Active`] the chamber pressures are clamped to P ≥ p_min after each step
+//!   (cavitation; the right-hand side reads the clamped pressures too).
+
+use crate::physics::{Mode, Params, State};
+
+/// Controller period in grid steps: `round(period_s / dt_s)`, at least 1.
+pub fn sample_ratio(period_s: f64, dt_s: f64) -> u64 {
+    ((period_s / dt_s).round() as u64).max(1)
+}
+
+/// Whether the PID takes a sample at the start of a sub-step that begins at grid index `n`
+/// (`at_grid`: exactly on it, not completing a partial sub-step), given the index of the last
+/// sample and the [`sample_ratio`]. The modulo is only taken once the next multiple after the
+/// last sample is reached.
+#[inline]
+pub fn sample_due(mode: Mode, at_grid: bool, n: u64, last_sample: Option<u64>, ratio: u64) -> bool {
+    let due = match last_sample {
+        Some(last) => n >= last + ratio && n % ratio == 0,
+        None => n % ratio == 0,
+    };
+    mode == Mode::Active && at_grid && due
+}
+
+/// Whether the plant state moves in `mode` (everything but [`Mode::Locked`]).
+#[inline]
+pub fn integrates(mode: Mode) -> bool {
+    mode != Mode::Locked
+}
+
+/// The state after a step with the cavitation clamp P1, P2 ≥ p_min applied in
+/// [`Mode::Active`] (unchanged otherwise).
+#[inline]
+pub fn clamp_after_step(p: &Params, mut s: State) -> State {
+    if p.mode == Mode::Active {
+        s.p1_pa = s.p1_pa.max(p.p_min_pa);
+        s.p2_pa = s.p2_pa.max(p.p_min_pa);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_every_ratio_grid_points_once_in_active_mode_only() {
+        let ratio = sample_ratio(0.01, 0.001);
+        assert_eq!(ratio, 10);
+        let mut last = None;
+        let mut at = vec![];
+        for n in 0..35 {
+            if sample_due(Mode::Active, true, n, last, ratio) {
+                last = Some(n);
+                at.push(n);
+            }
+            // a second sub-step from the same point (completing a partial one) never samples
+            assert!(!sample_due(Mode::Active, false, n, last, ratio));
+        }
+        assert_eq!(at, [0, 10, 20, 30]);
+        assert!(!sample_due(Mode::Active, true, 30, Some(30), ratio));
+        for mode in [Mode::Locked, Mode::Passive] {
+            assert!(!sample_due(mode, true, 0, None, ratio));
+        }
+    }
+
+    #[test]
+    fn ratio_is_at_least_one() {
+        assert_eq!(sample_ratio(0.0005, 0.001), 1);
+        assert_eq!(sample_ratio(0.01, 0.002), 5);
+    }
+
+    #[test]
+    fn only_locked_mode_stands_still_and_only_active_mode_clamps() {
+        assert!(!integrates(Mode::Locked));
+        assert!(integrates(Mode::Passive) && integrates(Mode::Active));
+        let s = State {
+            x_m: 0.1,
+            v_m_s: 0.0,
+            p1_pa: -5.0,
+            p2_pa: 3e6,
+        };
+        for mode in [Mode::Locked, Mode::Passive, Mode::Active] {
+            let p = Params {
+                mode,
+                ..Params::table3()
+            };
+            let c = clamp_after_step(&p, s);
+            let expect = if mode == Mode::Active {
+                p.p_min_pa
+            } else {
+                -5.0
+            };
+            assert_eq!((c.x_m, c.p1_pa, c.p2_pa), (0.1, expect, 3e6), "{mode:?}");
+        }
+    }
+}
