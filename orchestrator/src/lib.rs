@@ -16,7 +16,6 @@ pub mod execution;
 pub mod fmu;
 pub mod gather;
 pub mod input;
-pub mod monolithic;
 pub mod observer;
 pub mod outputs;
 pub mod run;

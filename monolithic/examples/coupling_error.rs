@@ -1,22 +1,34 @@
 //! Coupling error of the co-simulation against the monolithic reference
-//! ([`orchestrator::monolithic`]): wreck heave and pitch STD (after a transient) for each
+//! ([`monolithic`]): wreck heave and pitch STD (after a transient) for each
 //! algorithm and communication step, on `examples/salvage/oracle.ssd` with the packaged FMUs.
 //!
 //! ```text
 //! cargo xtask package
-//! cargo run --release -p orchestrator --example coupling_error -- [--stop 600] [--transient 100]
-//!     [--steps 0.001,0.002,0.005,0.01,0.02] [--threads 2] [--markdown out.md]
+//! cargo run --release -p monolithic --example coupling_error -- [--stop 600] [--transient 100]
+//!     [--steps 0.001,0.002,0.005,0.01,0.02] [--threads 2] [--markdown out.md] [--help]
 //! ```
 //! Prints a markdown table: STD of wreck heave / pitch, their relative error against the
 //! monolithic run, and the RMS of the difference of the series (0.1 s samples).
 
+use monolithic::{std_from, Plant};
 use orchestrator::algorithm::{AlgorithmKind, StrongCoupling};
-use orchestrator::monolithic::{std_from, Plant};
 use orchestrator::run::{instantiate, run_system, RunOptions};
 use orchestrator::system::{load_with, LoadOptions};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+
+const USAGE: &str = "\
+coupling_error: co-simulation runs of a system against the monolithic reference
+
+options (defaults in brackets):
+  --stop S         simulated time [600]
+  --transient S    STD and RMS taken after this time [100]
+  --steps H,H,...  communication steps [0.001,0.002,0.005,0.01,0.02]
+  --threads N      co-simulation runs in parallel [2]
+  --fmu-dir DIR    where the packaged FMUs are [target/fmu]
+  --system FILE    system structure [examples/salvage/oracle.ssd]
+  --markdown FILE  also write the table there";
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
     args.iter()
@@ -28,6 +40,10 @@ fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let stop: f64 = arg(&args, "--stop", 600.0);
     let transient: f64 = arg(&args, "--transient", 100.0);
