@@ -25,6 +25,7 @@ pub mod log;
 pub mod model;
 pub mod resource;
 pub mod state;
+pub mod stepping;
 pub mod table;
 pub mod uri;
 
