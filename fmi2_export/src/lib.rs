@@ -23,7 +23,6 @@ pub mod guard;
 pub mod instance;
 pub mod log;
 pub mod model;
-pub mod resource;
 pub mod state;
 pub mod stepping;
 pub mod table;

@@ -2,7 +2,8 @@
 //! the SI unit definitions, the `modelDescription.xml` writer and parser, and the GUID derived
 //! from the description's content.
 //!
-//! Pure data, no `unsafe`. The same [`ModelDescription`] value is (a) what an FMU crate builds
+//! Pure data, no `unsafe`; its one piece of I/O is [`resource`], the bounded reader of files
+//! someone else wrote (FMU resources, system files, checkpoints). The same [`ModelDescription`] value is (a) what an FMU crate builds
 //! from its static table, (b) what the packager writes to `modelDescription.xml`, and (c) what the
 //! master parses back from any third-party FMU.
 #![forbid(unsafe_code)]
@@ -10,6 +11,7 @@
 pub mod builder;
 pub mod guid;
 pub mod parse;
+pub mod resource;
 pub mod types;
 pub mod units;
 pub mod validate;

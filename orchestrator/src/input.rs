@@ -2,7 +2,7 @@
 //! `/dev/zero` or a directory is refused before it is opened, so nothing blocks or grows
 //! without end), and at most a given number of bytes.
 
-pub use fmi2_export::resource::{read_bytes, read_text};
+pub use modeldesc::resource::{read_bytes, read_text};
 
 /// Most bytes of a system file (`.ssd`, `.ssv`, `OspSystemStructure.xml`), a
 /// `modelDescription.xml` or a sweep file.

@@ -93,7 +93,7 @@ impl RaoTable {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text =
-            fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| RaoError::Io {
+            modeldesc::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| RaoError::Io {
                 file: file.clone(),
                 reason: e.to_string(),
             })?;

@@ -78,12 +78,11 @@ impl ReplaySeries {
     pub fn from_csv(path: impl AsRef<Path>) -> Result<Self, ReplayError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = fmi2_export::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| {
-            ReplayError::Io {
+        let text =
+            modeldesc::resource::read_text(path, MAX_FILE_BYTES).map_err(|e| ReplayError::Io {
                 file: file.clone(),
                 reason: e.to_string(),
-            }
-        })?;
+            })?;
         Self::from_csv_str(&text, &file)
     }
 

@@ -63,7 +63,7 @@ impl ArCoefficients {
 
     /// Read and validate a file.
     pub fn from_file(path: &Path) -> Result<Self, String> {
-        let text = fmi2_export::resource::read_text(path, 4 << 20)
+        let text = modeldesc::resource::read_text(path, 4 << 20)
             .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         Self::from_json_str(&text, &path.display().to_string())
     }

@@ -30,7 +30,7 @@ impl std::error::Error for WeightsError {}
 
 /// Read a whole weights file; the error names the path.
 pub fn read(path: &Path) -> Result<Vec<u8>, WeightsError> {
-    fmi2_export::resource::read_bytes(path, MAX_FILE_BYTES)
+    modeldesc::resource::read_bytes(path, MAX_FILE_BYTES)
         .map_err(|e| WeightsError(format!("{}: cannot read: {e}", path.display())))
 }
 

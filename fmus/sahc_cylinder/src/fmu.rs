@@ -3,7 +3,7 @@
 
 use crate::controller::{pid_sample, PidParams, PidState};
 use crate::physics::{self, Mode, Params, State};
-use crate::stepper::Grid;
+use fmi2_export::stepping::Grid;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
 use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};

@@ -5,7 +5,6 @@
 //! * [`physics`] — plant parameters, state, Eqs. 15–19, RK4 step, the Eq. 3 transform (pure).
 //! * [`controller`] — the sampled PID with anti-windup (pure).
 //! * [`policy`] — when the PID samples, which modes integrate, the clamp after a step.
-//! * [`stepper`] — the fixed internal grid `t0 + n·dt` with partial last sub-steps.
 //! * [`fmu`] — the FMI variable table and `fmi2_export::Model` implementation.
 //!
 //! The physics is public so a monolithic reference can integrate nine cylinders, the slings and
@@ -18,7 +17,6 @@ pub mod controller;
 pub mod fmu;
 pub mod physics;
 pub mod policy;
-pub mod stepper;
 
 pub use fmu::SahcCylinder;
 

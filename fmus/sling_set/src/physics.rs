@@ -56,54 +56,6 @@ impl Default for Params {
     }
 }
 
-impl Params {
-    /// Range checks; the message names the FMI parameter and the expected range.
-    pub fn validate(&self) -> Result<(), String> {
-        if !(self.stiffness_n_m.is_finite() && self.stiffness_n_m > 0.0) {
-            return Err(format!(
-                "stiffness: expected a finite value > 0 N/m, found {}",
-                self.stiffness_n_m
-            ));
-        }
-        if !(self.static_tension_top_n.is_finite() && self.static_tension_top_n > 0.0) {
-            return Err(format!(
-                "static_tension: expected a finite value > 0 N, found {}",
-                self.static_tension_top_n
-            ));
-        }
-        if !(self.static_tension_wreck_n.is_finite()
-            && self.static_tension_wreck_n > 0.0
-            && self.static_tension_wreck_n <= self.static_tension_top_n)
-        {
-            return Err(format!(
-                "static_tension_wreck: expected 0 < value <= static_tension = {} N, found {}",
-                self.static_tension_top_n, self.static_tension_wreck_n
-            ));
-        }
-        if !(self.overload_tension_n.is_finite() && self.overload_tension_n > 0.0) {
-            return Err(format!(
-                "overload_tension: expected a finite value > 0 N, found {}",
-                self.overload_tension_n
-            ));
-        }
-        for (i, (bx, wx)) in self.barge_x_m.iter().zip(self.wreck_x_m.iter()).enumerate() {
-            if !bx.is_finite() {
-                return Err(format!(
-                    "barge_x[{}]: expected a finite value in m, found {bx}",
-                    i + 1
-                ));
-            }
-            if !wx.is_finite() {
-                return Err(format!(
-                    "wreck_x[{}]: expected a finite value in m, found {wx}",
-                    i + 1
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
 /// Heave [m] and pitch [rad] of a rigid body (paper convention: +x end up for θ > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose {

@@ -4,7 +4,7 @@
 //! description and the parameter range checks come from it.
 
 use crate::physics::{self, MassVariant, Params, State};
-use crate::stepper::Grid;
+use fmi2_export::stepping::Grid;
 use fmi2_export::{InstantiateContext, Log, Model, ModelError, Values};
 use modeldesc::{Builder, ModelDescription};
 use serde::{Deserialize, Serialize};

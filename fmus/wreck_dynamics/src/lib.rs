@@ -2,13 +2,11 @@
 //! 11, 998), Sect. 2.2.3 (Eqs. 7–14), in deviation form about the static equilibrium.
 //!
 //! * [`physics`] — parameters, state, derivatives, RK4 (pure functions, usable without FMI).
-//! * [`stepper`] — the fixed internal grid `t0 + n·dt` (same as in `sahc_cylinder`).
 //! * [`fmu`] — the FMI variable table and `fmi2_export::Model` implementation.
 #![deny(unsafe_code)]
 
 pub mod fmu;
 pub mod physics;
-pub mod stepper;
 
 pub use fmu::WreckDynamics;
 

@@ -98,28 +98,6 @@ impl Params {
     pub fn dynamic_inertia(&self) -> f64 {
         self.added_mass_factor * self.inertia_kg_m2
     }
-    /// Range checks; the message names the FMI parameter.
-    pub fn validate(&self) -> Result<(), String> {
-        for (n, v) in [
-            ("mass", self.mass_kg),
-            ("inertia", self.inertia_kg_m2),
-            ("added_mass_factor", self.added_mass_factor),
-            ("length", self.length_m),
-            ("breadth", self.breadth_m),
-            ("rho_sea", self.rho_sea_kg_m3),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{n}: expected a finite value > 0, found {v}"));
-            }
-        }
-        if !(self.cd.is_finite() && self.cd >= 0.0) {
-            return Err(format!(
-                "cd: expected a finite value >= 0, found {}",
-                self.cd
-            ));
-        }
-        Ok(())
-    }
 }
 
 /// Wreck state about static equilibrium.
