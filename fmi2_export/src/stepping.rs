@@ -106,6 +106,9 @@ pub trait StateVector: Copy {
 }
 
 impl<S: StateVector, const M: usize> StateVector for [S; M] {
+    // `i` runs over the positions of an `[S; M]` and every operand is an `[S; M]`: in bounds by
+    // the type, and the index form is what lets the compiler unroll the loop.
+    #[allow(clippy::indexing_slicing)]
     #[inline(always)]
     fn zip_map<const K: usize>(
         &self,
