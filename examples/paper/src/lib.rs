@@ -7,8 +7,9 @@
 //!   its gathered output.
 //! - [`observer`]: the per-step metrics observer.
 //! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms).
-//! - [`report`]: CSV, `summary.json`, `report.md`; [`plot`]: SVG figures.
-//! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's).
+//! - [`report`]: CSV, `summary.json`, `report.md`, one module per figure; [`plot`]: SVG figures.
+//! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's), and
+//!   beside them `comparisons.toml`: the reason for each difference from them.
 
 pub mod cases;
 pub mod cluster;

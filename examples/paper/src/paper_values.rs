@@ -1,5 +1,12 @@
 //! The paper's published numbers (Zhang et al. 2023, Sect. 4 and 5). These are constants copied
 //! from the text, labelled as the paper's; every number of ours in the report comes from a run.
+//! Beside them, `comparisons.toml`: the wording of each comparison in the report and the reason
+//! our number differs from the paper's ([`COMPARISONS_TOML`]).
+
+/// `comparisons.toml`: per comparison of the report, the quantity, the paper's qualitative
+/// statement where it has no number, and the reason for the difference (read by
+/// `report::comparison`).
+pub const COMPARISONS_TOML: &str = include_str!("comparisons.toml");
 
 /// SAHC without prediction, no noise: wreck heave STD change against no compensation [%]
 /// (Sect. 4.2, "decrements of about 67.59 % and 53.77 %").
@@ -37,4 +44,16 @@ pub mod cross_checks {
     pub const LINEAR_LAG_06_HEAVE_PCT: f64 = -71.0;
     /// The same with the Eq. 21 filter before the lag (no prediction): heave change [%].
     pub const LINEAR_FILTER_NO_PRED_HEAVE_PCT: f64 = 11.0;
+
+    /// The constant of this module whose lower-case name is `name` (the placeholders of the
+    /// reasons in `comparisons.toml`).
+    pub fn by_name(name: &str) -> Option<f64> {
+        match name {
+            "filter_delay_tp12_s" => Some(FILTER_DELAY_TP12_S),
+            "filter_gain_tp12" => Some(FILTER_GAIN_TP12),
+            "linear_lag_06_heave_pct" => Some(LINEAR_LAG_06_HEAVE_PCT),
+            "linear_filter_no_pred_heave_pct" => Some(LINEAR_FILTER_NO_PRED_HEAVE_PCT),
+            _ => None,
+        }
+    }
 }
