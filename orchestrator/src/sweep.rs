@@ -274,17 +274,35 @@ impl CaseResult {
 /// Run every case on `threads` threads (in case order per thread pick-up; results in case
 /// order). Output directories are created.
 pub fn run_all(cases: &[(String, RunOptions)], threads: usize) -> Vec<CaseResult> {
+    let order: Vec<usize> = (0..cases.len()).collect();
+    run_in_order(cases, &order, threads, |_, (name, opts)| {
+        run_case(name, opts)
+    })
+}
+
+/// The parallel case runner: `run(i, &items[i])` for the items `order` names (indices into
+/// `items`, each once; the threads take them in that order, so the costliest can go first),
+/// on `threads` threads (at least one, at most one per item). Results in item order: the
+/// result of `items[i]` comes before that of `items[j]` for `i < j`; an item `order` does not
+/// name has none.
+pub fn run_in_order<T: Sync, R: Send>(
+    items: &[T],
+    order: &[usize],
+    threads: usize,
+    run: impl Fn(usize, &T) -> R + Sync,
+) -> Vec<R> {
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<CaseResult>>> =
-        Mutex::new((0..cases.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
     std::thread::scope(|s| {
-        for _ in 0..threads.max(1).min(cases.len().max(1)) {
+        for _ in 0..threads.max(1).min(items.len().max(1)) {
             s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some((name, opts)) = cases.get(i) else {
+                let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
                     break;
                 };
-                let r = run_case(name, opts);
+                let Some(item) = items.get(i) else {
+                    continue;
+                };
+                let r = run(i, item);
                 if let Ok(mut v) = results.lock() {
                     if let Some(slot) = v.get_mut(i) {
                         *slot = Some(r);
@@ -354,4 +372,38 @@ pub fn summary_path(cases: &[(String, RunOptions)]) -> Option<PathBuf> {
     cases
         .first()
         .and_then(|(_, o)| o.output.parent().map(|d| d.join("sweep-summary.json")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sweep_runner_returns_results_in_item_order_whatever_the_pick_up_order() {
+        let items: Vec<u64> = (0..20).collect();
+        let order: Vec<usize> = (0..20).rev().collect();
+        for threads in [1, 3, 64] {
+            let r = run_in_order(&items, &order, threads, |i, x| (i, x * x));
+            assert_eq!(r, (0..20).map(|i| (i as usize, i * i)).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn sweep_runner_on_one_thread_takes_the_items_in_the_given_order() {
+        let items = ["a", "b", "c", "d"];
+        let seen = Mutex::new(Vec::new());
+        run_in_order(&items, &[2, 0, 3, 1], 1, |i, _| {
+            if let Ok(mut s) = seen.lock() {
+                s.push(i);
+            }
+        });
+        assert_eq!(seen.into_inner().unwrap(), vec![2, 0, 3, 1]);
+    }
+
+    #[test]
+    fn sweep_runner_skips_items_the_order_does_not_name_and_indices_out_of_range() {
+        let items = [10, 20, 30];
+        assert_eq!(run_in_order(&items, &[2, 7, 0], 2, |_, x| *x), vec![10, 30]);
+        assert!(run_in_order(&items, &[], 2, |_, x| *x).is_empty());
+    }
 }

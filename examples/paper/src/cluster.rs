@@ -11,12 +11,16 @@
 //! The second phase (`beyond_*`) depends on the first phase's results, so it is not in the
 //! written sweep.
 
-use crate::cases::CaseSpec;
+use crate::case_result::{has_instance, observer_for, variables_to_record, CaseResult};
+use crate::cases::{CaseSpec, Variant};
 use crate::observer::CaseObserver;
-use crate::runner::{variables_to_record, CaseResult, Systems, LIGHT_COLUMNS};
+use crate::runner::Systems;
+use crate::sweep_file;
 use anyhow::{anyhow, bail, Context, Result};
+use orchestrator::gather::Gathered;
 use orchestrator::observer::Observer;
-use orchestrator::sweep::{Case, Scalar, SweepFile};
+use orchestrator::system::SystemStructure;
+use std::collections::btree_map::Entry;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -27,16 +31,6 @@ pub const RUNS_DIR: &str = "cluster-runs";
 /// The static top tension, recorded as an extra column (the local run reads it once).
 const STATIC_TENSION: &str = "slings.static_tension";
 
-fn scalar(v: &str) -> Scalar {
-    if let Ok(i) = v.parse::<i64>() {
-        Scalar::Int(i)
-    } else if let Ok(x) = v.parse::<f64>() {
-        Scalar::Float(x)
-    } else {
-        Scalar::Str(v.to_string())
-    }
-}
-
 /// Write the cases (those whose system is available) as `<out>/sweep_cluster.toml`: one case
 /// per spec, the overrides the case's system has, every base step recorded (the observer's
 /// columns and the static tension). Returns the file and the number of cases.
@@ -46,60 +40,23 @@ pub fn write_cluster_sweep(
     cases: &[CaseSpec],
     step_s: Option<f64>,
 ) -> Result<(PathBuf, usize)> {
-    let mut columns: BTreeMap<crate::cases::Variant, Vec<String>> = BTreeMap::new();
-    let mut sf = SweepFile {
-        system: None,
-        stop: None,
-        step: step_s,
-        algorithm: None,
-        strong_coupling: false,
-        output_dir: Some(PathBuf::from(RUNS_DIR)),
-        record: None,
-        record_every: Some(1),
-        seed_variables: Vec::new(),
-        set: BTreeMap::new(),
-        cases: Vec::new(),
-    };
+    let mut columns: BTreeMap<Variant, Vec<String>> = BTreeMap::new();
+    let mut sf = sweep_file::empty(step_s, RUNS_DIR, 1);
     for c in cases {
         let Some((ssp, sys)) = systems.loaded.get(&c.variant) else {
             continue;
         };
-        if let std::collections::btree_map::Entry::Vacant(slot) = columns.entry(c.variant) {
-            let slaves = orchestrator::run::instantiate(sys)
-                .map_err(|e| anyhow!("{}: {e}", ssp.display()))?;
-            let mut rec: Vec<String> = variables_to_record(&slaves)
-                .into_iter()
-                .map(|(i, v)| format!("{i}.{v}"))
-                .collect();
-            if sys.components.iter().any(|c| c.name == "slings") {
-                rec.push(STATIC_TENSION.into());
-            }
-            slot.insert(rec);
+        if let Entry::Vacant(slot) = columns.entry(c.variant) {
+            slot.insert(recorded_columns(ssp, sys)?);
         }
-        let present = |k: &str| {
-            k.split_once('.')
-                .is_some_and(|(i, _)| sys.components.iter().any(|c| c.name == i))
-        };
-        let rel = ssp
-            .strip_prefix(out_dir)
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|_| ssp.clone());
-        sf.cases.push(Case {
-            name: c.name.clone(),
-            system: Some(rel),
-            seed: None,
-            set: c
-                .all_sets()
-                .into_iter()
-                .filter(|(k, _)| present(k))
-                .map(|(k, v)| (k, scalar(&v)))
-                .collect(),
-            output: None,
-            stop: Some(c.stop_s),
-            step: None,
-            algorithm: None,
-            record: columns.get(&c.variant).cloned(),
-        });
+        let sets = c
+            .all_sets()
+            .into_iter()
+            .filter(|(k, _)| has_instance(sys, k))
+            .collect();
+        let record = columns.get(&c.variant).cloned();
+        sf.cases
+            .push(sweep_file::case(out_dir, ssp, c, sets, record));
     }
     if sf.cases.is_empty() {
         bail!("no case has its system available; nothing to write");
@@ -113,11 +70,23 @@ pub fn write_cluster_sweep(
          #   paper --out <this folder> --from-gathered <the same case options>\n\n{}",
         toml::to_string(&sf).context("writing the sweep as TOML")?
     );
-    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
-    // read back as the master reads it: a file the master refuses is an error here
-    let back = orchestrator::sweep::read(&path).map_err(|e| anyhow!("{e}"))?;
-    orchestrator::sweep::expand(&path, &back).map_err(|e| anyhow!("{e}"))?;
+    sweep_file::write_and_expand(&path, &text)?;
     Ok((path, sf.cases.len()))
+}
+
+/// The columns a case on `sys` records: the observer's variables, then the static tension
+/// where the system has slings.
+fn recorded_columns(ssp: &Path, sys: &SystemStructure) -> Result<Vec<String>> {
+    let slaves =
+        orchestrator::run::instantiate(sys).map_err(|e| anyhow!("{}: {e}", ssp.display()))?;
+    let mut rec: Vec<String> = variables_to_record(&slaves)
+        .into_iter()
+        .map(|(i, v)| format!("{i}.{v}"))
+        .collect();
+    if sys.components.iter().any(|c| c.name == "slings") {
+        rec.push(STATIC_TENSION.into());
+    }
+    Ok(rec)
 }
 
 /// Numbers of one CSV line (`{:?}` form, as the master's recorder writes them).
@@ -151,12 +120,6 @@ fn replay(spec: &CaseSpec, csv: &Path, h: f64) -> Result<CaseObserver> {
     // the static tension column, when the system has slings, is last and not observed
     let st = usize::from(cols.last().map(String::as_str) == Some(STATIC_TENSION));
     let observed = &cols[1..cols.len() - st];
-    let every = ((0.1 / h).round() as u64).max(1);
-    let keep = if spec.keep_series {
-        None
-    } else {
-        Some(LIGHT_COLUMNS.iter().map(|s| s.to_string()).collect())
-    };
     let mut obs: Option<CaseObserver> = None;
     for (k, line) in lines.enumerate() {
         let row = parse_row(line, csv, k + 2)?;
@@ -177,7 +140,7 @@ fn replay(spec: &CaseSpec, csv: &Path, h: f64) -> Result<CaseObserver> {
                 } else {
                     f64::NAN
                 };
-                let mut o = CaseObserver::new(spec.warmup_s, every, static_n, keep.clone());
+                let mut o = observer_for(spec, h, static_n);
                 o.start(observed).map_err(|e| anyhow!("{e}"))?;
                 obs.insert(o)
             }
@@ -217,77 +180,58 @@ pub fn results_from_gathered(
     }
     let mut out = Vec::with_capacity(cases.len());
     for spec in cases {
-        let Some((_, sys)) = systems.loaded.get(&spec.variant) else {
-            out.push(CaseResult {
-                spec: spec.clone(),
-                metrics: None,
-                error: Some(
-                    systems
-                        .missing
-                        .get(&spec.variant)
-                        .cloned()
-                        .unwrap_or_else(|| "system not available".into()),
-                ),
-                wall_s: 0.0,
-                terminated_by_model: None,
-                series_t: Vec::new(),
-                series: BTreeMap::new(),
-            });
-            continue;
-        };
-        let Some(mc) = g.manifest.cases.iter().find(|c| c.name == spec.name) else {
-            bail!(
-                "{}: case {:?} is not in the gathered sweep ({}); write the sweep and build the report with the same case options",
-                runs.display(),
-                spec.name,
-                g.manifest.sweep_file.display()
-            );
-        };
-        let h = step_s
-            .or(sys.base_step)
-            .ok_or_else(|| anyhow!("{}: no base step", sys.source.display()))?;
-        let csv = {
-            let p = Path::new(&mc.output);
-            if p.is_absolute() {
-                p.to_path_buf()
-            } else {
-                runs.join(p)
-            }
-        };
-        let obs = replay(spec, &csv, h)?;
-        let record = std::fs::read(
-            runs.join(orchestrator::gather::RECORDS)
-                .join(format!("{}.json", spec.name)),
-        )
-        .ok()
-        .and_then(|b| serde_json::from_slice::<orchestrator::gather::CaseRecord>(&b).ok());
-        let wall_s = record.as_ref().map_or(0.0, |r| r.wall_s);
-        let terminated_by_model = record
-            .and_then(|r| r.terminated_by_model)
-            .map(|t| format!("{} at t = {} s", t.instance, t.time));
-        let mut series = BTreeMap::new();
-        for c in obs.kept_columns() {
-            if let Some(v) = obs.column(&c) {
-                series.insert(c, v);
-            }
-        }
-        out.push(CaseResult {
-            spec: spec.clone(),
-            metrics: Some(obs.metrics()),
-            error: None,
-            wall_s,
-            terminated_by_model,
-            series_t: obs.series_t.clone(),
-            series,
+        out.push(match systems.loaded.get(&spec.variant) {
+            Some((_, sys)) => gathered_case(&runs, &g, spec, sys, step_s)?,
+            None => CaseResult::system_missing(spec, systems),
         });
     }
-    if g.manifest.cases.len() != out.iter().filter(|r| r.error.is_none()).count() {
+    let ran = out.iter().filter(|r| r.error.is_none()).count();
+    if g.manifest.cases.len() != ran {
         bail!(
-            "{}: the gathered sweep has {} cases, the case options select {} with a system; write the sweep and build the report with the same case options",
+            "{}: the gathered sweep has {} cases, the case options select {ran} with a system; write the sweep and build the report with the same case options",
             runs.display(),
             g.manifest.cases.len(),
-            out.iter().filter(|r| r.error.is_none()).count()
         );
     }
     Ok(out)
+}
+
+/// The result of one gathered case: its CSV replayed, wall time and termination from its
+/// record.
+fn gathered_case(
+    runs: &Path,
+    g: &Gathered,
+    spec: &CaseSpec,
+    sys: &SystemStructure,
+    step_s: Option<f64>,
+) -> Result<CaseResult> {
+    let Some(mc) = g.manifest.cases.iter().find(|c| c.name == spec.name) else {
+        bail!(
+            "{}: case {:?} is not in the gathered sweep ({}); write the sweep and build the report with the same case options",
+            runs.display(),
+            spec.name,
+            g.manifest.sweep_file.display()
+        );
+    };
+    let h = step_s
+        .or(sys.base_step)
+        .ok_or_else(|| anyhow!("{}: no base step", sys.source.display()))?;
+    let p = Path::new(&mc.output);
+    let csv = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        runs.join(p)
+    };
+    let obs = replay(spec, &csv, h)?;
+    let record = std::fs::read(
+        runs.join(orchestrator::gather::RECORDS)
+            .join(format!("{}.json", spec.name)),
+    )
+    .ok()
+    .and_then(|b| serde_json::from_slice::<orchestrator::gather::CaseRecord>(&b).ok());
+    let wall_s = record.as_ref().map_or(0.0, |r| r.wall_s);
+    let terminated_by_model = record
+        .and_then(|r| r.terminated_by_model)
+        .map(|t| format!("{} at t = {} s", t.instance, t.time));
+    Ok(CaseResult::ran(spec, &obs, wall_s, terminated_by_model))
 }
