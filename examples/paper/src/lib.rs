@@ -9,7 +9,9 @@
 //!   cluster replay alike); [`sweep_file`]: the cases as a master sweep file; [`progress`]: the
 //!   progress bar of a local run.
 //! - [`observer`]: the per-step metrics observer.
-//! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms).
+//! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms);
+//!   [`spectrum`]: Welch spectra and band RMS.
+//! - [`loop_section`]: the closed-loop predictor study of `report.md`.
 //! - [`report`]: CSV, `summary.json`, `report.md`, one module per figure; [`plot`]: SVG figures.
 //! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's), and
 //!   beside them `comparisons.toml`: the reason for each difference from them.
@@ -25,4 +27,5 @@ pub mod plot;
 pub mod progress;
 pub mod report;
 pub mod runner;
+pub mod spectrum;
 pub mod sweep_file;

@@ -1,81 +1,31 @@
 //! The closed-loop predictor study in `report.md`: every predictor × input chain at its best
 //! horizon, with what limits each; the project's own predictor without noise against the
 //! oracle's best lead; the loop-aware shaping (a notch at the wreck's sling-suspension
-//! resonance) and the wreck-heave spectrum of the best configuration beside the oracle's.
-//!
-//! Spectrum: Welch on `wreck.heave` after the warm-up (segments of 1024 samples at 0.1 s, Hann
-//! window, 50 % overlap), one-sided, in m²/(rad/s), evaluated by direct DFT on the bins up to
-//! 2 rad/s; band RMS = √(Σ PSD Δω) over the band.
+//! resonance) and the wreck-heave spectrum of the best configuration beside the oracle's
+//! ([`crate::spectrum`]: Welch on `wreck.heave` after the warm-up, band RMS), in
+//! `loop_spectrum.csv`.
+
+pub use crate::spectrum::{band_rms, welch, BANDS};
 
 use crate::cases::{CaseSpec, Variant, SHAPING_NOTCH_Q, SHAPING_NOTCH_RAD_S};
 use crate::metrics::reduction_pct;
 use crate::runner::CaseResult;
+use crate::spectrum::OMEGA_MAX;
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Welch segment [samples].
-const SEGMENT: usize = 1024;
-/// Highest frequency of the spectrum [rad/s].
-const OMEGA_MAX: f64 = 2.0;
-/// Bands whose RMS the report gives [rad/s].
-pub const BANDS: [(f64, f64, &str); 3] = [
-    (0.3, 0.8, "wave band"),
-    (0.8, 1.1, "between"),
-    (1.1, 1.6, "sling-suspension resonance"),
-];
-
-/// One-sided PSD of `x` sampled at `dt_s`: (ω [rad/s], PSD [unit²/(rad/s)]).
-pub fn welch(x: &[f64], dt_s: f64) -> Vec<(f64, f64)> {
-    let l = SEGMENT.min(x.len());
-    if l < 64 {
-        return Vec::new();
-    }
-    let hop = l / 2;
-    let n_seg = (x.len() - l) / hop + 1;
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let win: Vec<f64> = (0..l)
-        .map(|t| (std::f64::consts::PI * t as f64 / l as f64).sin().powi(2))
-        .collect();
-    let sw2: f64 = win.iter().map(|w| w * w).sum();
-    let d_omega = 2.0 * std::f64::consts::PI / (l as f64 * dt_s);
-    let k_max = (OMEGA_MAX / d_omega) as usize;
-    (1..=k_max)
-        .map(|k| {
-            let w = k as f64 * d_omega;
-            let mut p = 0.0;
-            for s in 0..n_seg {
-                let (mut re, mut im) = (0.0, 0.0);
-                for (t, v) in x[s * hop..s * hop + l].iter().enumerate() {
-                    let ph = w * t as f64 * dt_s;
-                    re += win[t] * (v - mean) * ph.cos();
-                    im += win[t] * (v - mean) * ph.sin();
-                }
-                p += re * re + im * im;
-            }
-            // 2 |X|² / (L Σw²) per bin is the bin's variance; divide by Δω for the density.
-            (w, 2.0 * p / (n_seg as f64 * l as f64 * sw2) / d_omega)
-        })
-        .collect()
-}
-
-/// RMS of a PSD over [lo, hi) rad/s.
-pub fn band_rms(psd: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
-    let dw = if psd.len() > 1 {
-        psd[1].0 - psd[0].0
-    } else {
-        0.0
-    };
-    psd.iter()
-        .filter(|(w, _)| *w >= lo && *w < hi)
-        .map(|(_, p)| p * dw)
-        .sum::<f64>()
-        .sqrt()
-}
-
 fn wreck_heave(r: &CaseResult) -> Option<Vec<f64>> {
     let i0 = r.series_t.iter().position(|&t| t >= r.spec.warmup_s)?;
     Some(r.series.get("wreck.heave")?.get(i0..)?.to_vec())
+}
+
+/// The wreck heave STD of `r` [m] (infinite if it did not run).
+fn heave_std(r: &CaseResult) -> f64 {
+    r.metrics
+        .as_ref()
+        .map(|m| m.wreck_heave_std_m)
+        .unwrap_or(f64::INFINITY)
 }
 
 /// The case of `group` (and `variant`, and `pred`) with the smallest wreck heave STD.
@@ -94,12 +44,7 @@ fn best<'a>(
                 .as_ref()
                 .is_some_and(|m| m.wreck_heave_std_m.is_finite())
         })
-        .min_by(|a, b| {
-            let (x, y) = (a.metrics.as_ref(), b.metrics.as_ref());
-            x.map(|m| m.wreck_heave_std_m)
-                .unwrap_or(f64::INFINITY)
-                .total_cmp(&y.map(|m| m.wreck_heave_std_m).unwrap_or(f64::INFINITY))
-        })
+        .min_by(|a, b| heave_std(a).total_cmp(&heave_std(b)))
 }
 
 /// The first error of the cases of `group` / `variant`, if none ran.
@@ -116,6 +61,137 @@ fn estimator(s: &CaseSpec) -> bool {
         .any(|(k, v)| k == "sensor.estimator" && v == "1")
 }
 
+/// A row of the chain table: predictor, input chain, group, system variant, a filter on the
+/// case, and what limits it.
+type Chain = (
+    &'static str,
+    &'static str,
+    &'static str,
+    Option<Variant>,
+    fn(&CaseSpec) -> bool,
+    &'static str,
+);
+
+/// The rows of the chain table.
+const CHAINS: [Chain; 13] = [
+    (
+        "oracle (true motion, shifted)",
+        "clean",
+        "fig12",
+        None,
+        |_| true,
+        "the loop itself: hydraulics and sling dynamics",
+    ),
+    (
+        "windowed LSTM",
+        "clean",
+        "fig13",
+        Some(Variant::NoiseFree),
+        |_| true,
+        "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
+    ),
+    (
+        "Kalman",
+        "clean",
+        "own",
+        Some(Variant::NoiseFreeKalman),
+        |_| true,
+        "model error only (nRMSE ≈ 0.003 at 0.6 s)",
+    ),
+    (
+        "windowed LSTM",
+        "noise + Eq. 21",
+        "horizon_sweep",
+        Some(Variant::Noisy),
+        |_| true,
+        "weights trained for this chain (refused without)",
+    ),
+    (
+        "AR",
+        "noise + Eq. 21",
+        "horizon_sweep",
+        Some(Variant::NoisyAr),
+        |_| true,
+        "fitted on clean motion: refuses a noisy chain",
+    ),
+    (
+        "Wiener (noise-aware)",
+        "noise + Eq. 21",
+        "horizon_sweep",
+        Some(Variant::NoisyWiener),
+        |_| true,
+        "noise amplified by the loop near the sling resonance",
+    ),
+    (
+        "Kalman",
+        "noise + Eq. 21",
+        "horizon_sweep",
+        Some(Variant::NoisyKalman),
+        |_| true,
+        "noise amplified by the loop near the sling resonance",
+    ),
+    (
+        "Wiener (noise-aware) + notch",
+        "noise + Eq. 21",
+        "shaping",
+        Some(Variant::NoisyWiener),
+        |_| true,
+        "residual prediction error in the wave band; notch phase lag",
+    ),
+    (
+        "Kalman + notch",
+        "noise + Eq. 21",
+        "shaping",
+        Some(Variant::NoisyKalman),
+        |_| true,
+        "residual prediction error in the wave band; notch phase lag",
+    ),
+    (
+        "streaming LSTM",
+        "noise + Eq. 21",
+        "swap",
+        Some(Variant::NoisyLstmStream),
+        |_| true,
+        "one horizon (3 s) run; weights for the chain",
+    ),
+    (
+        "windowed LSTM",
+        "Kalman estimator",
+        "estimator",
+        Some(Variant::Noisy),
+        estimator,
+        "clean weights on the estimator's residual",
+    ),
+    (
+        "AR",
+        "Kalman estimator",
+        "estimator",
+        Some(Variant::NoisyAr),
+        estimator,
+        "the estimator's residual noise, iterated",
+    ),
+    (
+        "Wiener",
+        "Kalman estimator",
+        "estimator",
+        Some(Variant::NoisyWiener),
+        estimator,
+        "the estimator's residual noise (declared clean)",
+    ),
+];
+
+/// The reduction of the wreck heave STD against no compensation (`fig13_none`) [%].
+struct Reduction(Option<f64>);
+
+impl Reduction {
+    fn of(&self, r: &CaseResult) -> Option<f64> {
+        Some(reduction_pct(
+            r.metrics.as_ref()?.wreck_heave_std_m,
+            self.0?,
+        ))
+    }
+}
+
 /// Append the section to `md`, write `loop_spectrum.csv` to `out`.
 pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> {
     let none = results
@@ -123,163 +199,13 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
         .find(|r| r.spec.name == "fig13_none")
         .and_then(|r| r.metrics.as_ref())
         .map(|m| m.wreck_heave_std_m);
-    let red = |r: &CaseResult| -> Option<f64> {
-        Some(reduction_pct(r.metrics.as_ref()?.wreck_heave_std_m, none?))
-    };
-    let _ = writeln!(
-        md,
-        "\n## Predictors in the loop: every predictor × input chain\n"
-    );
-    let _ = writeln!(
-        md,
-        "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
-    );
-    let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | what limits it |\n|---|---|---|---|---|---|");
-    type Row = (
-        &'static str,
-        &'static str,
-        &'static str,
-        Option<Variant>,
-        fn(&CaseSpec) -> bool,
-        &'static str,
-    );
-    let rows: [Row; 13] = [
-        (
-            "oracle (true motion, shifted)",
-            "clean",
-            "fig12",
-            None,
-            |_| true,
-            "the loop itself: hydraulics and sling dynamics",
-        ),
-        (
-            "windowed LSTM",
-            "clean",
-            "fig13",
-            Some(Variant::NoiseFree),
-            |_| true,
-            "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
-        ),
-        (
-            "Kalman",
-            "clean",
-            "own",
-            Some(Variant::NoiseFreeKalman),
-            |_| true,
-            "model error only (nRMSE ≈ 0.003 at 0.6 s)",
-        ),
-        (
-            "windowed LSTM",
-            "noise + Eq. 21",
-            "horizon_sweep",
-            Some(Variant::Noisy),
-            |_| true,
-            "weights trained for this chain (refused without)",
-        ),
-        (
-            "AR",
-            "noise + Eq. 21",
-            "horizon_sweep",
-            Some(Variant::NoisyAr),
-            |_| true,
-            "fitted on clean motion: refuses a noisy chain",
-        ),
-        (
-            "Wiener (noise-aware)",
-            "noise + Eq. 21",
-            "horizon_sweep",
-            Some(Variant::NoisyWiener),
-            |_| true,
-            "noise amplified by the loop near the sling resonance",
-        ),
-        (
-            "Kalman",
-            "noise + Eq. 21",
-            "horizon_sweep",
-            Some(Variant::NoisyKalman),
-            |_| true,
-            "noise amplified by the loop near the sling resonance",
-        ),
-        (
-            "Wiener (noise-aware) + notch",
-            "noise + Eq. 21",
-            "shaping",
-            Some(Variant::NoisyWiener),
-            |_| true,
-            "residual prediction error in the wave band; notch phase lag",
-        ),
-        (
-            "Kalman + notch",
-            "noise + Eq. 21",
-            "shaping",
-            Some(Variant::NoisyKalman),
-            |_| true,
-            "residual prediction error in the wave band; notch phase lag",
-        ),
-        (
-            "streaming LSTM",
-            "noise + Eq. 21",
-            "swap",
-            Some(Variant::NoisyLstmStream),
-            |_| true,
-            "one horizon (3 s) run; weights for the chain",
-        ),
-        (
-            "windowed LSTM",
-            "Kalman estimator",
-            "estimator",
-            Some(Variant::Noisy),
-            estimator,
-            "clean weights on the estimator's residual",
-        ),
-        (
-            "AR",
-            "Kalman estimator",
-            "estimator",
-            Some(Variant::NoisyAr),
-            estimator,
-            "the estimator's residual noise, iterated",
-        ),
-        (
-            "Wiener",
-            "Kalman estimator",
-            "estimator",
-            Some(Variant::NoisyWiener),
-            estimator,
-            "the estimator's residual noise (declared clean)",
-        ),
-    ];
-    for (p, chain, group, var, pred, limit) in rows {
-        match best(results, group, var, pred) {
-            Some(r) => {
-                let m = r
-                    .metrics
-                    .as_ref()
-                    .map(|m| m.wreck_heave_std_m)
-                    .unwrap_or(f64::NAN);
-                let _ = writeln!(
-                    md,
-                    "| {p} | {chain} | {} | {m:.4} | {} | {limit} |",
-                    r.spec.x.map(|x| format!("{x:.1}")).unwrap_or_default(),
-                    red(r).map(|x| format!("{x:+.1} %")).unwrap_or_default()
-                );
-            }
-            None => {
-                let why = refusal(results, group, var)
-                    .map(|e| {
-                        let e = e.replace('|', "/").replace('\n', " ");
-                        format!("not run: {}", e.chars().take(160).collect::<String>())
-                    })
-                    .unwrap_or_else(|| "no case in this run".into());
-                let _ = writeln!(md, "| {p} | {chain} | | | | {why} |");
-            }
-        }
-    }
+    let red = Reduction(none);
+    chain_table(md, results, &red);
     // The project's own predictor against the oracle, without noise.
     let oracle = best(results, "fig12", None, |_| true);
     let own = best(results, "own", Some(Variant::NoiseFreeKalman), |_| true);
     if let (Some(o), Some(k)) = (oracle, own) {
-        if let (Some(ro), Some(rk)) = (red(o), red(k)) {
+        if let (Some(ro), Some(rk)) = (red.of(o), red.of(k)) {
             let _ = writeln!(
                 md,
                 "\nWithout noise, the Kalman predictor's best ({:.1} s) gives {rk:+.1} %, the oracle's best lead ({:.1} s) {ro:+.1} %: {:.1} points apart (target: within 3).",
@@ -290,31 +216,7 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
         }
     }
     // Spectrum of the best noisy configuration beside the oracle's.
-    let shaped = ["shaping", "horizon_sweep"]
-        .iter()
-        .filter_map(|g| {
-            [Variant::NoisyKalman, Variant::NoisyWiener]
-                .iter()
-                .filter_map(|v| best(results, g, Some(*v), |_| true))
-                .min_by(|a, b| {
-                    let s = |r: &CaseResult| {
-                        r.metrics
-                            .as_ref()
-                            .map(|m| m.wreck_heave_std_m)
-                            .unwrap_or(f64::INFINITY)
-                    };
-                    s(a).total_cmp(&s(b))
-                })
-        })
-        .min_by(|a, b| {
-            let s = |r: &CaseResult| {
-                r.metrics
-                    .as_ref()
-                    .map(|m| m.wreck_heave_std_m)
-                    .unwrap_or(f64::INFINITY)
-            };
-            s(a).total_cmp(&s(b))
-        });
+    let shaped = best_noisy(results);
     let unshaped = best(results, "horizon_sweep", Some(Variant::NoisyKalman), |_| {
         true
     });
@@ -324,10 +226,8 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
         ("best with noise", shaped),
         ("Kalman, no notch", unshaped),
     ] {
-        if let Some(r) = r {
-            if let Some(x) = wreck_heave(r) {
-                spectra.push((format!("{label}: {}", r.spec.label), welch(&x, 0.1)));
-            }
+        if let Some((r, x)) = r.and_then(|r| Some((r, wreck_heave(r)?))) {
+            spectra.push((format!("{label}: {}", r.spec.label), welch(&x, 0.1)));
         }
     }
     if let Some(b) = shaped {
@@ -336,68 +236,112 @@ pub fn write(md: &mut String, out: &Path, results: &[CaseResult]) -> Result<()> 
             "\nBest with noise: **{}**, wreck heave STD {:.4} m, {} against no compensation (target ≤ −78 %).",
             b.spec.label,
             b.metrics.as_ref().map(|m| m.wreck_heave_std_m).unwrap_or(f64::NAN),
-            red(b).map(|x| format!("{x:+.1} %")).unwrap_or_default()
+            red.of(b).map(|x| format!("{x:+.1} %")).unwrap_or_default()
         );
     }
-    if !spectra.is_empty() {
-        let _ = writeln!(
-            md,
-            "\nWreck heave, RMS per band (m), from its spectrum (`loop_spectrum.csv`):\n"
-        );
-        let _ = writeln!(
-            md,
-            "| case | {} | total 0–2 rad/s |\n|---|{}---|",
-            BANDS
-                .iter()
-                .map(|(a, b, n)| format!("{a}–{b} rad/s ({n})"))
-                .collect::<Vec<_>>()
-                .join(" | "),
-            "---|".repeat(BANDS.len())
-        );
-        for (label, psd) in &spectra {
-            let _ = writeln!(
-                md,
-                "| {label} | {} | {:.4} |",
-                BANDS
-                    .iter()
-                    .map(|(a, b, _)| format!("{:.4}", band_rms(psd, *a, *b)))
-                    .collect::<Vec<_>>()
-                    .join(" | "),
-                band_rms(psd, 0.0, OMEGA_MAX + 1.0)
-            );
-        }
-        let mut csv = String::from("omega_rad_s");
-        for (label, _) in &spectra {
-            let _ = write!(csv, ",\"{}\"", label.replace('"', "'"));
-        }
-        csv.push('\n');
-        let n = spectra.iter().map(|s| s.1.len()).min().unwrap_or(0);
-        for i in 0..n {
-            let _ = write!(csv, "{:.5}", spectra[0].1[i].0);
-            for (_, psd) in &spectra {
-                let _ = write!(csv, ",{:.6e}", psd[i].1);
-            }
-            csv.push('\n');
-        }
-        let tmp = out.join("loop_spectrum.csv.tmp");
-        std::fs::write(&tmp, csv)?;
-        std::fs::rename(&tmp, out.join("loop_spectrum.csv"))?;
+    if spectra.is_empty() {
+        return Ok(());
     }
-    Ok(())
+    band_table(md, &spectra);
+    write_spectra(out, &spectra)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A sinusoid of amplitude A at ω0 puts A²/2 into the band around ω0 and nothing elsewhere.
-    #[test]
-    fn welch_band_rms_of_a_sinusoid() {
-        let (a, w0) = (0.3, 1.29);
-        let x: Vec<f64> = (0..6000).map(|k| a * (w0 * k as f64 * 0.1).sin()).collect();
-        let psd = welch(&x, 0.1);
-        let rms = band_rms(&psd, 1.1, 1.6);
-        assert!((rms / (a / 2f64.sqrt()) - 1.0).abs() < 0.02, "{rms}");
-        assert!(band_rms(&psd, 0.3, 0.8) < 0.01 * rms);
+/// The table of every predictor × input chain at its best horizon.
+fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
+    let _ = writeln!(
+        md,
+        "\n## Predictors in the loop: every predictor × input chain\n"
+    );
+    let _ = writeln!(
+        md,
+        "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
+    );
+    let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | what limits it |\n|---|---|---|---|---|---|");
+    for (p, chain, group, var, pred, limit) in CHAINS {
+        let Some(r) = best(results, group, var, pred) else {
+            let why = refusal(results, group, var)
+                .map(|e| {
+                    let e = e.replace('|', "/").replace('\n', " ");
+                    format!("not run: {}", e.chars().take(160).collect::<String>())
+                })
+                .unwrap_or_else(|| "no case in this run".into());
+            let _ = writeln!(md, "| {p} | {chain} | | | | {why} |");
+            continue;
+        };
+        let m = r
+            .metrics
+            .as_ref()
+            .map(|m| m.wreck_heave_std_m)
+            .unwrap_or(f64::NAN);
+        let _ = writeln!(
+            md,
+            "| {p} | {chain} | {} | {m:.4} | {} | {limit} |",
+            r.spec.x.map(|x| format!("{x:.1}")).unwrap_or_default(),
+            red.of(r).map(|x| format!("{x:+.1} %")).unwrap_or_default()
+        );
     }
+}
+
+/// The best noise-aware configuration (Kalman or Wiener predictor, with or without the notch).
+fn best_noisy(results: &[CaseResult]) -> Option<&CaseResult> {
+    ["shaping", "horizon_sweep"]
+        .iter()
+        .filter_map(|g| {
+            [Variant::NoisyKalman, Variant::NoisyWiener]
+                .iter()
+                .filter_map(|v| best(results, g, Some(*v), |_| true))
+                .min_by(|a, b| heave_std(a).total_cmp(&heave_std(b)))
+        })
+        .min_by(|a, b| heave_std(a).total_cmp(&heave_std(b)))
+}
+
+/// The wreck heave RMS per band of each spectrum.
+fn band_table(md: &mut String, spectra: &[(String, Vec<(f64, f64)>)]) {
+    let _ = writeln!(
+        md,
+        "\nWreck heave, RMS per band (m), from its spectrum (`loop_spectrum.csv`):\n"
+    );
+    let _ = writeln!(
+        md,
+        "| case | {} | total 0–2 rad/s |\n|---|{}---|",
+        BANDS
+            .iter()
+            .map(|(a, b, n)| format!("{a}–{b} rad/s ({n})"))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(BANDS.len())
+    );
+    for (label, psd) in spectra {
+        let _ = writeln!(
+            md,
+            "| {label} | {} | {:.4} |",
+            BANDS
+                .iter()
+                .map(|(a, b, _)| format!("{:.4}", band_rms(psd, *a, *b)))
+                .collect::<Vec<_>>()
+                .join(" | "),
+            band_rms(psd, 0.0, OMEGA_MAX + 1.0)
+        );
+    }
+}
+
+/// `loop_spectrum.csv` (written atomically): ω and each spectrum's PSD.
+fn write_spectra(out: &Path, spectra: &[(String, Vec<(f64, f64)>)]) -> Result<()> {
+    let mut csv = String::from("omega_rad_s");
+    for (label, _) in spectra {
+        let _ = write!(csv, ",\"{}\"", label.replace('"', "'"));
+    }
+    csv.push('\n');
+    let n = spectra.iter().map(|s| s.1.len()).min().unwrap_or(0);
+    for i in 0..n {
+        let _ = write!(csv, "{:.5}", spectra[0].1[i].0);
+        for (_, psd) in spectra {
+            let _ = write!(csv, ",{:.6e}", psd[i].1);
+        }
+        csv.push('\n');
+    }
+    let tmp = out.join("loop_spectrum.csv.tmp");
+    std::fs::write(&tmp, csv)?;
+    std::fs::rename(&tmp, out.join("loop_spectrum.csv"))?;
+    Ok(())
 }
