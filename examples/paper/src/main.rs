@@ -3,8 +3,8 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use paper::cases::{cases, Durations, Plan};
-use paper::runner;
+use paper::cases::{cases, CaseSpec, Durations, Plan};
+use paper::runner::{self, CaseResult};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -70,46 +70,18 @@ fn main() -> Result<()> {
     let _cleanup = orchestrator::scratch::CleanupGuard;
     orchestrator::scratch::install_signal_cleanup()?;
     let t0 = Instant::now();
-    let fmu_dir = match &cli.fmu_dir {
-        Some(d) => d.clone(),
-        None => std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from("target"))
-            .join("fmu"),
-    };
     std::fs::create_dir_all(&cli.out).with_context(|| format!("creating {}", cli.out.display()))?;
-    let durations = Durations {
-        headline_s: cli.headline,
-        sweep_s: cli.sweep,
-        warmup_s: cli.warmup,
-    };
-    let mut plan = Plan::default_with(durations);
-    if (cli.lead_step - 0.1).abs() > 1e-12 {
-        let n = (2.0 / cli.lead_step).round() as i64;
-        plan.leads_s = (-n..=n)
-            .map(|i| (i as f64 * cli.lead_step * 1e6).round() / 1e6)
-            .collect();
-    }
-    if cli.all_seas {
-        plan.seas_seeds = (1..=cli.seeds.max(1)).collect();
-    }
+    let plan = plan(&cli);
     let mut list = cases(&plan);
     if let Some(p) = &cli.only {
         list.retain(|c| p.iter().any(|x| c.name.starts_with(x.as_str())));
     }
-    let systems = runner::prepare_systems(&cli.salvage, &fmu_dir, &cli.out)?;
+    let systems = runner::prepare_systems(&cli.salvage, &fmu_dir(&cli), &cli.out)?;
     for (v, why) in &systems.missing {
         eprintln!("paper: system {v:?} not available: {why}");
     }
     if cli.cluster_sweep {
-        let (p, n) = paper::cluster::write_cluster_sweep(&cli.out, &systems, &list, cli.step)?;
-        eprintln!(
-            "paper: {n} cases -> {}\n  sahc-master slurm submit {}\n  sahc-master slurm wait <job> && sahc-master sweep gather {}\n  then this command with --from-gathered instead of --cluster-sweep",
-            p.display(),
-            p.display(),
-            cli.out.join(paper::cluster::RUNS_DIR).display()
-        );
-        return Ok(());
+        return cluster_sweep(&cli, &systems, &list);
     }
     let opts = runner::write_sweep(&cli.out, &systems, &list, cli.step)?;
     let threads = cli.threads.unwrap_or_else(|| {
@@ -125,46 +97,10 @@ fn main() -> Result<()> {
         cli.out.display()
     );
     if cli.from_gathered {
-        // the cases ran elsewhere: wall time = the tasks' own, summed (as on one thread)
-        let results = paper::cluster::results_from_gathered(&cli.out, &systems, &list, cli.step)?;
-        let wall: f64 = results.iter().map(|r| r.wall_s).sum();
-        paper::report::write_all(&cli.out, &plan, &results, &systems, wall, 1)?;
-        eprintln!(
-            "paper: {} gathered cases (the second phase, beyond_*, is not part of a cluster sweep); see {}/report.md",
-            results.len(),
-            cli.out.display()
-        );
-        return Ok(());
+        return from_gathered(&cli, &plan, &systems, &list);
     }
     let mut results = runner::run_all(&list, &systems, &opts, threads, cli.quiet);
-    // beyond the paper, second phase: the noise-level cases with the best Kalman configuration
-    let want_beyond = cli.only.as_ref().is_none_or(|p| {
-        p.iter()
-            .any(|x| "beyond".starts_with(x.as_str()) || x.starts_with("beyond"))
-    });
-    if want_beyond {
-        match paper::cases::best_kalman(&results) {
-            Some((var, h)) => {
-                let extra = paper::cases::beyond_cases(&plan, var, h);
-                eprintln!(
-                    "paper: beyond the paper: {} noise-level cases with Kalman + {} {h} s",
-                    extra.len(),
-                    var.key()
-                );
-                let o2 = runner::write_sweep_named(
-                    &cli.out,
-                    "sweep_beyond.toml",
-                    &systems,
-                    &extra,
-                    cli.step,
-                )?;
-                results.extend(runner::run_all(&extra, &systems, &o2, threads, cli.quiet));
-            }
-            None => {
-                eprintln!("paper: beyond the paper skipped: no Kalman estimator case succeeded")
-            }
-        }
-    }
+    results.extend(beyond(&cli, &plan, &systems, &results, threads)?);
     let wall = t0.elapsed().as_secs_f64();
     paper::report::write_all(&cli.out, &plan, &results, &systems, wall, threads)?;
     let failed = results.iter().filter(|r| r.error.is_some()).count();
@@ -174,4 +110,96 @@ fn main() -> Result<()> {
         cli.out.display()
     );
     Ok(())
+}
+
+/// `--fmu-dir`, else `$CARGO_TARGET_DIR/fmu`, else `target/fmu`.
+fn fmu_dir(cli: &Cli) -> PathBuf {
+    match &cli.fmu_dir {
+        Some(d) => d.clone(),
+        None => std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("target"))
+            .join("fmu"),
+    }
+}
+
+/// The plan of the options: durations, lead step, sea states.
+fn plan(cli: &Cli) -> Plan {
+    let durations = Durations {
+        headline_s: cli.headline,
+        sweep_s: cli.sweep,
+        warmup_s: cli.warmup,
+    };
+    let mut plan = Plan::default_with(durations);
+    if (cli.lead_step - 0.1).abs() > 1e-12 {
+        let n = (2.0 / cli.lead_step).round() as i64;
+        plan.leads_s = (-n..=n)
+            .map(|i| (i as f64 * cli.lead_step * 1e6).round() / 1e6)
+            .collect();
+    }
+    if cli.all_seas {
+        plan.seas_seeds = (1..=cli.seeds.max(1)).collect();
+    }
+    plan
+}
+
+/// `--cluster-sweep`: write the cases as a cluster sweep and say how to run it.
+fn cluster_sweep(cli: &Cli, systems: &runner::Systems, list: &[CaseSpec]) -> Result<()> {
+    let (p, n) = paper::cluster::write_cluster_sweep(&cli.out, systems, list, cli.step)?;
+    eprintln!(
+        "paper: {n} cases -> {}\n  sahc-master slurm submit {}\n  sahc-master slurm wait <job> && sahc-master sweep gather {}\n  then this command with --from-gathered instead of --cluster-sweep",
+        p.display(),
+        p.display(),
+        cli.out.join(paper::cluster::RUNS_DIR).display()
+    );
+    Ok(())
+}
+
+/// `--from-gathered`: the results folder from the gathered cluster output.
+fn from_gathered(
+    cli: &Cli,
+    plan: &Plan,
+    systems: &runner::Systems,
+    list: &[CaseSpec],
+) -> Result<()> {
+    // the cases ran elsewhere: wall time = the tasks' own, summed (as on one thread)
+    let results = paper::cluster::results_from_gathered(&cli.out, systems, list, cli.step)?;
+    let wall: f64 = results.iter().map(|r| r.wall_s).sum();
+    paper::report::write_all(&cli.out, plan, &results, systems, wall, 1)?;
+    eprintln!(
+        "paper: {} gathered cases (the second phase, beyond_*, is not part of a cluster sweep); see {}/report.md",
+        results.len(),
+        cli.out.display()
+    );
+    Ok(())
+}
+
+/// Beyond the paper, second phase: the noise-level cases with the best Kalman configuration
+/// of the first phase (unless `--only` leaves them out).
+fn beyond(
+    cli: &Cli,
+    plan: &Plan,
+    systems: &runner::Systems,
+    results: &[CaseResult],
+    threads: usize,
+) -> Result<Vec<CaseResult>> {
+    let want_beyond = cli.only.as_ref().is_none_or(|p| {
+        p.iter()
+            .any(|x| "beyond".starts_with(x.as_str()) || x.starts_with("beyond"))
+    });
+    if !want_beyond {
+        return Ok(Vec::new());
+    }
+    let Some((var, h)) = paper::cases::best_kalman(results) else {
+        eprintln!("paper: beyond the paper skipped: no Kalman estimator case succeeded");
+        return Ok(Vec::new());
+    };
+    let extra = paper::cases::beyond_cases(plan, var, h);
+    eprintln!(
+        "paper: beyond the paper: {} noise-level cases with Kalman + {} {h} s",
+        extra.len(),
+        var.key()
+    );
+    let o2 = runner::write_sweep_named(&cli.out, "sweep_beyond.toml", systems, &extra, cli.step)?;
+    Ok(runner::run_all(&extra, systems, &o2, threads, cli.quiet))
 }
