@@ -295,17 +295,16 @@ pub fn run_in_order<T: Sync, R: Send>(
     let results: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
     std::thread::scope(|s| {
         for _ in 0..threads.max(1).min(items.len().max(1)) {
-            s.spawn(|| loop {
-                let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
-                    break;
-                };
-                let Some(item) = items.get(i) else {
-                    continue;
-                };
-                let r = run(i, item);
-                if let Ok(mut v) = results.lock() {
-                    if let Some(slot) = v.get_mut(i) {
-                        *slot = Some(r);
+            s.spawn(|| {
+                while let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let Some(item) = items.get(i) else {
+                        continue;
+                    };
+                    let r = run(i, item);
+                    if let Ok(mut v) = results.lock() {
+                        if let Some(slot) = v.get_mut(i) {
+                            *slot = Some(r);
+                        }
                     }
                 }
             });
