@@ -378,7 +378,7 @@ impl Execution {
     /// The step count of time `t` [s] (rounded to the nearest step).
     pub fn steps_for(&self, t: f64) -> Result<u64, ExecError> {
         let x = ((t - self.t0) / self.h).round();
-        if !(x >= 0.0 && x < 9.0e15) {
+        if !(0.0..9.0e15).contains(&x) {
             return Err(ExecError::Input(format!(
                 "time {t} s is before the start {} s or out of range",
                 self.t0

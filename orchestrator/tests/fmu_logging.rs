@@ -138,7 +138,7 @@ fn error_messages_are_counted_and_attached_to_the_error() {
     s.enter_initialization().unwrap();
     s.exit_initialization().unwrap();
     s.set_real(&[0], &[-1.0]).unwrap();
-    let e = s.do_step(0.0, 0.1).err().expect("negative input fails");
+    let e = s.do_step(0.0, 0.1).expect_err("negative input fails");
     assert!(e.to_string().contains("negative input u = -1"), "{e}");
     assert_eq!(s.log_counts().errors, 1);
 }

@@ -65,7 +65,7 @@ fn unwrap_phase(p: &mut [f64]) {
         let mut d = p[i] - p[i - 1];
         // One reduction into (−π, π] instead of a ±2π loop: the loop never ends for a phase
         // jump of 1e300 rad (d − 2π == d).
-        if d > PI || d < -PI {
+        if !(-PI..=PI).contains(&d) {
             d -= 2.0 * PI * ((d + PI) / (2.0 * PI)).floor();
             if d <= -PI {
                 d += 2.0 * PI;
@@ -412,7 +412,7 @@ mod tests {
             let (a, p) = (t.heave(w).norm(), t.heave(w).arg());
             assert!((a - t.heave_amp[i]).abs() < 1e-12);
             let d = (p - t.heave_phase[i]).rem_euclid(2.0 * std::f64::consts::PI);
-            assert!(d < 1e-9 || d > 2.0 * std::f64::consts::PI - 1e-9);
+            assert!(!(1e-9..=2.0 * std::f64::consts::PI - 1e-9).contains(&d));
         }
         for w in t.heave_phase.windows(2) {
             assert!((w[1] - w[0]).abs() <= std::f64::consts::PI);

@@ -725,8 +725,7 @@ fn wrong_guid_fails_in_both_importers() {
     assert_eq!(import.model_description().guid, "{wrong-guid}");
     let e = import
         .instantiate_cs("x", false, true)
-        .err()
-        .expect("fmi crate instantiated an FMU with a wrong GUID");
+        .expect_err("fmi crate instantiated an FMU with a wrong GUID");
     eprintln!("fmi crate:   {e}");
     assert!(matches!(e, fmi::Error::Instantiation), "{e}");
 

@@ -239,7 +239,7 @@ impl Observer for CaseObserver {
         self.columns = columns.to_vec();
         self.roles = columns.iter().map(|c| role(c)).collect();
         self.kept = (0..columns.len())
-            .filter(|&j| self.keep.as_ref().map_or(true, |k| k.contains(&columns[j])))
+            .filter(|&j| self.keep.as_ref().is_none_or(|k| k.contains(&columns[j])))
             .collect();
         Ok(())
     }

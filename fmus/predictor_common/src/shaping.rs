@@ -73,6 +73,28 @@ impl Notch {
     }
 }
 
+/// The notch's parameters (`notch_omega`, `notch_q`), declared once for every predictor that
+/// offers the shaping (they follow the predictor's own parameters), read into the fields
+/// `omega` and `q` point at.
+pub fn notch_parameters<S>(
+    omega: fn(&mut S) -> &mut f64,
+    q: fn(&mut S) -> &mut f64,
+) -> [fmi2_export::table::Var<S>; 2] {
+    [
+        crate::parameter("notch_omega")
+            .unit("rad/s")
+            .start(0.0)
+            .range(0.0, 10.0)
+            .bind_f64(omega)
+            .describe("Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)"),
+        crate::parameter("notch_q")
+            .start(3.0)
+            .range(0.1, 100.0)
+            .bind_f64(q)
+            .describe("Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)"),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,26 +129,4 @@ mod tests {
         }
         assert!(Notch::new(0.0, 3.0, dt).is_none());
     }
-}
-
-/// The notch's parameters (`notch_omega`, `notch_q`), declared once for every predictor that
-/// offers the shaping (they follow the predictor's own parameters), read into the fields
-/// `omega` and `q` point at.
-pub fn notch_parameters<S>(
-    omega: fn(&mut S) -> &mut f64,
-    q: fn(&mut S) -> &mut f64,
-) -> [fmi2_export::table::Var<S>; 2] {
-    [
-        crate::parameter("notch_omega")
-            .unit("rad/s")
-            .start(0.0)
-            .range(0.0, 10.0)
-            .bind_f64(omega)
-            .describe("Loop-aware shaping: causal notch on the prediction at this frequency (0 = off; 1.29 for the salvage system's wreck-sling resonance)"),
-        crate::parameter("notch_q")
-            .start(3.0)
-            .range(0.1, 100.0)
-            .bind_f64(q)
-            .describe("Quality factor of the notch (-3 dB bandwidth notch_omega/notch_q)"),
-    ]
 }

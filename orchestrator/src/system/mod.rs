@@ -2,6 +2,10 @@
 //! read from SSP 1.0 (`.ssd`, `.ssv`, `.ssp`) or OSP `OspSystemStructure.xml`, and checked on load
 //! against each FMU's model description (names, types, causality/variability, units).
 
+// `SystemError` names the file, line, element and value of what is wrong, so it is large; it is
+// built at most once per load, never on a stepping path, where its size would matter.
+#![allow(clippy::result_large_err)]
+
 use std::path::PathBuf;
 
 /// A value given to a variable of an instance (start value / parameter).
