@@ -27,10 +27,12 @@
 
 pub mod contract;
 pub mod history;
+pub mod lstm_cell;
 pub mod restore;
 pub mod shaping;
 pub mod testing;
 pub mod weights;
+pub mod weights_writer;
 
 pub use contract::*;
 pub use history::History;

@@ -23,13 +23,16 @@
 //!
 //! Metadata (`__metadata__`, strings): `format` = `predictor_lstm_stream/1`, `hidden` (H), `fc`
 //! (F), `horizon_steps` (m), `warmup` (samples before `ready`), `dt_s`, and free text
-//! `trained_by`, `training`. Arithmetic is f32 throughout (dot products in 8 partial sums).
+//! `trained_by`, `training`. Arithmetic is f32 throughout ([`predictor_common::lstm_cell`]: dot
+//! products in 8 partial sums, PyTorch's grouping of the gate sums).
 
+use predictor_common::lstm_cell::{dense_into, LstmLayer};
 use predictor_common::weights::WeightsFile;
-use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
 
+pub use predictor_common::lstm_cell::dot;
 pub use predictor_common::weights::WeightsError;
+pub use predictor_common::weights_writer::NamedTensor;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -87,46 +90,6 @@ impl LstmState {
             gates: vec![0.0; 4 * hidden],
         }
     }
-}
-
-/// (name, shape, data) of one tensor.
-pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
-
-/// Dot product in f32 with 8 partial sums (vectorisable; order fixed, so deterministic).
-#[inline]
-pub fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut acc = [0.0f32; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for ((s, u), v) in acc.iter_mut().zip(x).zip(y) {
-            *s += u * v;
-        }
-    }
-    let mut tail = 0.0f32;
-    for (u, v) in ra.iter().zip(rb) {
-        tail += u * v;
-    }
-    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
-}
-
-#[inline]
-fn sigmoid(v: f32) -> f32 {
-    1.0 / (1.0 + (-v).exp())
-}
-
-/// `out = W·x + b` (W row-major [out.len(), x.len()]), optionally ReLU.
-fn dense(w: &[f32], b: &[f32], x: &[f32], relu: bool, out: &mut Vec<f32>) {
-    out.clear();
-    let k = x.len().max(1);
-    out.extend(w.chunks_exact(k).zip(b).map(|(row, bv)| {
-        let a = dot(row, x) + bv;
-        if relu {
-            a.max(0.0)
-        } else {
-            a
-        }
-    }));
 }
 
 impl StreamNet {
@@ -207,37 +170,31 @@ impl StreamNet {
         serialize(&self.to_tensors(), &self.metadata())
     }
 
-    /// One LSTM step (Eq. 20) on the normalised input `x`, updating `st` in place.
+    /// The LSTM layer's weights.
+    pub fn layer(&self) -> LstmLayer<'_> {
+        LstmLayer {
+            hidden: self.hidden,
+            w_ih: &self.w_ih,
+            w_hh: &self.w_hh,
+            b_ih: &self.b_ih,
+            b_hh: &self.b_hh,
+        }
+    }
+
+    /// One LSTM step (Eq. 20) on the normalised input `x`, updating `st` in place (a state of
+    /// another size starts again from h = c = 0).
     pub fn step(&self, x: [f32; 2], st: &mut LstmState) {
         let n = self.hidden;
         if st.h.len() != n || st.c.len() != n || st.gates.len() != 4 * n {
             *st = LstmState::zeros(n);
         }
-        let rows = self
-            .w_ih
-            .chunks_exact(2)
-            .zip(self.w_hh.chunks_exact(n))
-            .zip(self.b_ih.iter().zip(&self.b_hh));
-        for (g, ((wi, wh), (bi, bh))) in st.gates.iter_mut().zip(rows) {
-            let xi = wi.iter().zip(&x).fold(0.0f32, |a, (w, v)| a + w * v);
-            *g = (xi + bi) + (dot(wh, &st.h) + bh);
-        }
-        let mut q = st.gates.chunks_exact(n);
-        let (Some(gi), Some(gf), Some(gg), Some(go)) = (q.next(), q.next(), q.next(), q.next())
-        else {
-            return;
-        };
-        let cells = st.h.iter_mut().zip(st.c.iter_mut());
-        for ((((h, c), i), f), (g, o)) in cells.zip(gi).zip(gf).zip(gg.iter().zip(go)) {
-            *c = sigmoid(*f) * *c + sigmoid(*i) * g.tanh();
-            *h = sigmoid(*o) * c.tanh();
-        }
+        self.layer().step(x, &mut st.h, &mut st.c, &mut st.gates);
     }
 
     /// The head on a hidden state: 2m normalised outputs (`scratch` holds F values).
     pub fn head_into(&self, h: &[f32], scratch: &mut Vec<f32>, out: &mut Vec<f32>) {
-        dense(&self.fc1_w, &self.fc1_b, h, true, scratch);
-        dense(&self.fc2_w, &self.fc2_b, scratch, false, out);
+        dense_into(&self.fc1_w, &self.fc1_b, h, true, scratch);
+        dense_into(&self.fc2_w, &self.fc2_b, scratch, false, out);
     }
 
     /// The head on a hidden state: 2m normalised outputs.
@@ -278,31 +235,13 @@ impl StreamNet {
     }
 }
 
-/// Serialise tensors and metadata to safetensors bytes.
+/// Serialise tensors and metadata to safetensors bytes, every tensor F32
+/// ([`predictor_common::weights_writer::serialize`]).
 pub fn serialize(
     tensors: &[NamedTensor],
     metadata: &HashMap<String, String>,
 ) -> Result<Vec<u8>, WeightsError> {
-    let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = tensors
-        .iter()
-        .map(|(n, s, d)| {
-            (
-                n.clone(),
-                s.clone(),
-                d.iter().flat_map(|v| v.to_le_bytes()).collect(),
-            )
-        })
-        .collect();
-    let views: Vec<(String, safetensors::tensor::TensorView<'_>)> = bytes
-        .iter()
-        .map(|(n, s, d)| {
-            safetensors::tensor::TensorView::new(Dtype::F32, s.clone(), d)
-                .map(|v| (n.clone(), v))
-                .map_err(|e| WeightsError(format!("tensor '{n}': {e}")))
-        })
-        .collect::<Result<_, _>>()?;
-    safetensors::serialize(views, Some(metadata.clone()))
-        .map_err(|e| WeightsError(format!("serialise: {e}")))
+    predictor_common::weights_writer::serialize(tensors, metadata, safetensors::Dtype::F32)
 }
 
 #[cfg(test)]

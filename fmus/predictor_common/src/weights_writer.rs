@@ -1,0 +1,104 @@
+//! Writing a predictor's safetensors weights file: named tensors and `__metadata__` strings,
+//! every tensor stored as F32 or as F16 (rounded to nearest, ties to even, via the `half`
+//! crate). The reader, with its checks, is [`crate::weights`]; the training tool and the FMUs'
+//! tests write through here.
+
+use crate::weights::WeightsError;
+use safetensors::tensor::TensorView;
+use safetensors::Dtype;
+use std::collections::HashMap;
+
+/// (name, shape, data) of one tensor.
+pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
+
+/// Serialise tensors and metadata to safetensors bytes, storing every tensor as `dtype`
+/// (`Dtype::F32`, or `Dtype::F16` rounded to nearest even); another dtype is an error naming
+/// the tensor.
+pub fn serialize(
+    tensors: &[NamedTensor],
+    metadata: &HashMap<String, String>,
+    dtype: Dtype,
+) -> Result<Vec<u8>, WeightsError> {
+    let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = tensors
+        .iter()
+        .map(|(n, s, d)| Ok((n.clone(), s.clone(), raw_bytes(n, d, dtype)?)))
+        .collect::<Result<_, WeightsError>>()?;
+    let views: Vec<(String, TensorView<'_>)> = bytes
+        .iter()
+        .map(|(n, s, d)| {
+            TensorView::new(dtype, s.clone(), d)
+                .map(|v| (n.clone(), v))
+                .map_err(|e| WeightsError(format!("tensor '{n}': {e}")))
+        })
+        .collect::<Result<_, _>>()?;
+    safetensors::serialize(views, Some(metadata.clone()))
+        .map_err(|e| WeightsError(format!("serialise: {e}")))
+}
+
+/// The little-endian bytes of tensor `name`'s values as `dtype`.
+fn raw_bytes(name: &str, d: &[f32], dtype: Dtype) -> Result<Vec<u8>, WeightsError> {
+    match dtype {
+        Dtype::F32 => Ok(d.iter().flat_map(|v| v.to_le_bytes()).collect()),
+        Dtype::F16 => Ok(d
+            .iter()
+            .flat_map(|v| f32_to_f16(*v).to_le_bytes())
+            .collect()),
+        other => Err(WeightsError(format!(
+            "tensor '{name}': cannot store as {other:?} (F16 or F32)"
+        ))),
+    }
+}
+
+/// IEEE 754 binary16 bits to f32 (exact: every f16 value is an f32 value); the `half` crate.
+pub fn f16_to_f32(bits: u16) -> f32 {
+    half::f16::from_bits(bits).to_f32()
+}
+
+/// f32 to IEEE 754 binary16 bits, rounded to nearest, ties to even (overflow to infinity);
+/// the `half` crate.
+pub fn f32_to_f16(x: f32) -> u16 {
+    half::f16::from_f32(x).to_bits()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f16_round_trip_and_rounding() {
+        // Every f16 bit pattern (but NaNs) survives f16 -> f32 -> f16.
+        for bits in 0..=u16::MAX {
+            let x = f16_to_f32(bits);
+            if !x.is_nan() {
+                assert_eq!(f32_to_f16(x), bits, "bits {bits:#06x} -> {x}");
+            }
+        }
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x0001), f32::powi(2.0, -24));
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        // Ties to even: 1 + 2^-11 lies halfway between 1 and 1 + 2^-10.
+        assert_eq!(f32_to_f16(1.0 + f32::powi(2.0, -11)), 0x3c00);
+        assert_eq!(f32_to_f16(1.0 + 3.0 * f32::powi(2.0, -11)), 0x3c02);
+        assert_eq!(f32_to_f16(1e6), 0x7c00);
+        assert_eq!(f32_to_f16(1e-9), 0);
+        // Relative error of rounding <= 2^-11 for normal values.
+        for x in [0.1f32, -0.337, 2.71, 1234.5, 7.0e-5] {
+            let y = f16_to_f32(f32_to_f16(x));
+            assert!(((y - x) / x).abs() <= f32::powi(2.0, -11), "{x} -> {y}");
+        }
+    }
+
+    #[test]
+    fn written_tensors_read_back_and_other_dtypes_are_refused() {
+        let meta: HashMap<String, String> = [("format".to_string(), "t/1".to_string())].into();
+        let t: Vec<NamedTensor> = vec![("a".into(), vec![2], vec![1.5, -2.0])];
+        for dtype in [Dtype::F32, Dtype::F16] {
+            let bytes = serialize(&t, &meta, dtype).unwrap();
+            let w = crate::weights::WeightsFile::parse(&bytes, "mem", "t/1").unwrap();
+            assert_eq!(w.tensor("a", &[2]).unwrap(), vec![1.5, -2.0]);
+        }
+        let e = serialize(&t, &meta, Dtype::BF16).unwrap_err().0;
+        assert!(e.contains("'a'") && e.contains("BF16"), "{e}");
+    }
+}
