@@ -6,6 +6,7 @@ pub mod bank;
 pub mod bench;
 pub mod ceiling;
 pub mod chains;
+pub mod cli;
 pub mod data;
 pub mod eval;
 pub mod fit_ar;
