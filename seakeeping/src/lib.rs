@@ -4,6 +4,7 @@
 //! * [`sea`]: JONSWAP spectrum and the nine Fig. 4 sea states;
 //! * [`rao`]: the Capytaine RAO table (140 × 56 m box, 3.6 m draft) and its interpolation;
 //! * [`synth`]: seeded irregular-sea synthesis of heave, pitch and their exact rates;
+//! * [`stats`]: the standard deviation of a record;
 //! * [`lifter_dz`]: vertical motion of a lifter at x on the barge (paper Eq. 3).
 //!
 //! Sign conventions: heave positive up [m]; pitch in the PAPER's convention (Eq. 3, positive
@@ -13,6 +14,7 @@
 
 pub mod rao;
 pub mod sea;
+pub mod stats;
 pub mod synth;
 
 pub use rao::{RaoError, RaoTable};

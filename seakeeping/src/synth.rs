@@ -157,10 +157,7 @@ pub fn generate_preset(preset: &crate::sea::Preset, rao: &RaoTable) -> BargeSeri
 mod tests {
     use super::*;
 
-    fn std(x: &[f64]) -> f64 {
-        let m = x.iter().sum::<f64>() / x.len() as f64;
-        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
-    }
+    use crate::stats::std_dev;
 
     #[test]
     fn wave_std_is_hs_over_four_and_mean_zero() {
@@ -172,9 +169,9 @@ mod tests {
         let s = generate(&sea, &RaoTable::embedded_default(), 7, 2000.0, 0.1);
         assert_eq!(s.len(), 20_000);
         assert!(
-            (std(&s.wave_m) / 0.75 - 1.0).abs() < 0.002,
+            (std_dev(&s.wave_m) / 0.75 - 1.0).abs() < 0.002,
             "{}",
-            std(&s.wave_m)
+            std_dev(&s.wave_m)
         );
         assert!(s.heave_m.iter().sum::<f64>().abs() / 20_000.0 < 1e-12);
     }

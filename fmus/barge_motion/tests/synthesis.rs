@@ -3,12 +3,8 @@
 
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::{Jonswap, SeaState, FIG4_PRESETS};
+use seakeeping::stats::std_dev;
 use seakeeping::synth::{generate, generate_preset};
-
-fn std(x: &[f64]) -> f64 {
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
-}
 
 /// σ² = ∫ |RAO(ω)|² S(ω) dω by Simpson's rule on a fine ω grid (0.005 … 4 rad/s, 40,000
 /// intervals) — independent of the FFT grid, the phases and the synthesis code.
@@ -41,7 +37,7 @@ fn std_matches_response_spectrum_integral_all_presets() {
     );
     for p in FIG4_PRESETS.iter() {
         let s = generate_preset(p, &rao);
-        let (zh, zp) = (std(&s.heave_m), std(&s.pitch_rad));
+        let (zh, zp) = (std_dev(&s.heave_m), std_dev(&s.pitch_rad));
         let (ih, ip) = response_std(&p.sea, &rao);
         println!(
             "{:>4} {:>5} {:>4}   {:.4} / {:.4}   {:.4} / {:.4}",
@@ -78,10 +74,10 @@ fn test_sea_std_matches_an_independent_numpy_synthesis() {
         gamma: 3.3,
     };
     let s = generate(&sea, &rao, 12345, 2000.0, 0.1);
-    let (zh, zp) = (std(&s.heave_m), std(&s.pitch_rad).to_degrees());
+    let (zh, zp) = (std_dev(&s.heave_m), std_dev(&s.pitch_rad).to_degrees());
     println!(
         "Hs3/Tp12 seed 12345: heave std {zh:.4} m, pitch std {zp:.4} deg, wave std {:.4} m",
-        std(&s.wave_m)
+        std_dev(&s.wave_m)
     );
     assert!((zh - 0.314).abs() < 0.01, "{zh}");
     assert!((zp - 0.684).abs() < 0.02, "{zp}");
@@ -119,6 +115,6 @@ fn presets_reproducible_and_seeds_differ() {
             p.index
         );
         // same spectrum ⇒ same std within the discretisation (deterministic amplitudes)
-        assert!((std(&a.heave_m) / std(&c.heave_m) - 1.0).abs() < 1e-9);
+        assert!((std_dev(&a.heave_m) / std_dev(&c.heave_m) - 1.0).abs() < 1e-9);
     }
 }

@@ -7,6 +7,7 @@ use barge_motion::interp::Periodic;
 use fmi2_export::{InstantiateContext, Model, NoLog, Values};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::fig4_preset;
+use seakeeping::stats::std_dev;
 use seakeeping::synth::generate_preset;
 use sensor_filter::fmu::vr;
 use sensor_filter::lowpass::phase_delay;
@@ -99,11 +100,6 @@ fn sine_fit(t: &[f64], y: &[f64], w: f64, t_min: f64) -> (f64, f64) {
         *xk = det(m) / d;
     }
     ((x[0] * x[0] + x[1] * x[1]).sqrt(), x[1].atan2(x[0]))
-}
-
-fn std(x: &[f64]) -> f64 {
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
 }
 
 /// Lag L [s] maximising the correlation of est(t) with truth(t − L), L on the grid of h, refined
@@ -202,12 +198,15 @@ fn dc_gain_is_one() {
 fn noise_sigma_measured_vs_set_and_residual_noise() {
     let (sh, sp) = (0.063, 2.39e-3);
     let r = drive(|_| {}, 0.1, 20_000, |_| (0.0, 0.0));
-    let (mh, mp) = (std(&r.out[&vr::HEAVE_NOISY]), std(&r.out[&vr::PITCH_NOISY]));
+    let (mh, mp) = (
+        std_dev(&r.out[&vr::HEAVE_NOISY]),
+        std_dev(&r.out[&vr::PITCH_NOISY]),
+    );
     println!("noise std measured: heave {mh:.5} m (set {sh}), pitch {mp:.3e} rad (set {sp})");
     // standard error of a std estimate from 20,000 samples: 0.5 %
     assert!((mh / sh - 1.0).abs() < 0.02 && (mp / sp - 1.0).abs() < 0.02);
     // residual noise after Eq. 21: continuous white-noise integral σ·√(T ωn / 4)
-    let lp = std(&r.out[&vr::HEAVE_LOWPASS][100..]) / sh;
+    let lp = std_dev(&r.out[&vr::HEAVE_LOWPASS][100..]) / sh;
     let theory = (0.1f64 * 0.8 / 4.0).sqrt();
     println!("low-pass residual noise {lp:.4} sigma (white-noise integral {theory:.4})");
     assert!((lp / theory - 1.0).abs() < 0.06, "{lp} vs {theory}");
@@ -283,7 +282,7 @@ fn kalman_has_less_delay_than_the_lowpass() {
         };
         let truth_h: Vec<f64> = (1..=n).map(|k| input(k as f64 * h).0).collect();
         let truth_p: Vec<f64> = (1..=n).map(|k| input(k as f64 * h).1).collect();
-        let (sd_h, sd_p) = (std(&truth_h), std(&truth_p));
+        let (sd_h, sd_p) = (std_dev(&truth_h), std_dev(&truth_p));
         for (wlabel, w) in [
             ("2pi/12", 2.0 * std::f64::consts::PI / 12.0),
             ("2pi/Tp", 2.0 * std::f64::consts::PI / p.sea.tp_s),
@@ -329,8 +328,8 @@ fn kalman_has_less_delay_than_the_lowpass() {
                         / (n - skip) as f64)
                         .sqrt()
                         / sd;
-                    let resid = std(&noise_only.out[key][skip..]) / (0.2 * sd);
-                    let ratio = std(&est[skip..]) / sd;
+                    let resid = std_dev(&noise_only.out[key][skip..]) / (0.2 * sd);
+                    let ratio = std_dev(&est[skip..]) / sd;
                     lags[e] = lag;
                     errs[e] = err;
                     let name = if e == 0 { "Eq. 21 low-pass" } else { "Kalman" };
@@ -380,7 +379,7 @@ fn kalman_tuning_tradeoff() {
     let h = 0.05;
     let n = (2000.0 / h) as usize;
     let truth: Vec<f64> = (1..=n).map(|k| input(k as f64 * h).0).collect();
-    let sd = std(&truth);
+    let sd = std_dev(&truth);
     let skip = (100.0 / h) as usize;
     println!(
         "| kalman_heave_std / true std | lag [s] | rms error / std | residual noise / sigma_n |"
@@ -404,7 +403,7 @@ fn kalman_tuning_tradeoff() {
             / (n - skip) as f64)
             .sqrt()
             / sd;
-        let resid = std(&noise.out[&vr::HEAVE_KALMAN][skip..]) / (0.2 * sd);
+        let resid = std_dev(&noise.out[&vr::HEAVE_KALMAN][skip..]) / (0.2 * sd);
         println!("| {f} | {lag:.2} | {err:.3} | {resid:.3} |");
         assert!(resid < prev_resid);
         prev_resid = resid;

@@ -138,7 +138,7 @@ pub fn pooled_scale(seas: &[(Vec<[f64; 2]>, Vec<[f64; 2]>)]) -> [f64; 2] {
             .iter()
             .flat_map(|s| s.1.iter().map(move |v| v[c]))
             .collect();
-        *o = crate::data::std(&all);
+        *o = seakeeping::stats::std_dev(&all);
     }
     out
 }
@@ -232,7 +232,8 @@ impl Normal {
 /// normalised channels), so the fit minimises the sum over seas of nRMSE², the evaluation's
 /// metric, instead of favouring the high seas (whose errors are largest in absolute terms).
 fn sea_weight(y: &[[f64; 2]]) -> f64 {
-    let v = |c: usize| crate::data::std(&y.iter().map(|s| s[c]).collect::<Vec<_>>()).powi(2);
+    let v =
+        |c: usize| seakeeping::stats::std_dev(&y.iter().map(|s| s[c]).collect::<Vec<_>>()).powi(2);
     2.0 / (v(0) + v(1)).max(1e-12)
 }
 

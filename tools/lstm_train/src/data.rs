@@ -41,10 +41,3 @@ pub fn test() -> Record {
         .next()
         .expect("Fig. 4 has one test sea state")
 }
-
-/// Standard deviation (population) of a slice.
-pub fn std(x: &[f64]) -> f64 {
-    let n = x.len().max(1) as f64;
-    let m = x.iter().sum::<f64>() / n;
-    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt()
-}

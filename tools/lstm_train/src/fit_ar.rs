@@ -30,7 +30,7 @@ pub fn fit_with_ridge(p: usize, rel: f64) -> anyhow::Result<ArCoefficients> {
             .into_iter()
             .enumerate()
         {
-            let s = data::std(x);
+            let s = seakeeping::stats::std_dev(x);
             chans[c].push(x.iter().map(|v| v / s).collect());
         }
     }
@@ -79,7 +79,7 @@ pub fn loo_nrmse(p: usize, horizon_steps: usize) -> [f64; 2] {
                 .filter(|(i, _)| *i != hold)
                 .map(|(_, r)| {
                     let x = get(r);
-                    let s = data::std(&x);
+                    let s = seakeeping::stats::std_dev(&x);
                     x.iter().map(|v| v / s).collect()
                 })
                 .collect();
@@ -88,7 +88,7 @@ pub fn loo_nrmse(p: usize, horizon_steps: usize) -> [f64; 2] {
                 return [f64::NAN; 2];
             };
             let x = get(&recs[hold]);
-            let s = data::std(&x);
+            let s = seakeeping::stats::std_dev(&x);
             let mut se = 0.0;
             let mut n = 0usize;
             let mut t = 300;

@@ -260,7 +260,7 @@ pub fn normalised_training(noisy: bool) -> (Vec<Vec<[f32; 4]>>, [f32; 2]) {
                 }
             })
             .collect();
-        data::std(&all)
+        seakeeping::stats::std_dev(&all)
     };
     let scale = [pooled(0), pooled(1)];
     let xs = recs
@@ -343,7 +343,10 @@ pub fn nrmse_at(net: &StreamNet, input: &[[f64; 2]], truth: &[[f64; 2]], k: usiz
         n += 1;
     }
     let col = |c: usize| truth.iter().map(|v| v[c]).collect::<Vec<_>>();
-    let sd = [data::std(&col(0)), data::std(&col(1))];
+    let sd = [
+        seakeeping::stats::std_dev(&col(0)),
+        seakeeping::stats::std_dev(&col(1)),
+    ];
     [
         (se[0] / n.max(1) as f64).sqrt() / sd[0],
         (se[1] / n.max(1) as f64).sqrt() / sd[1],

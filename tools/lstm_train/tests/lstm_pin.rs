@@ -152,7 +152,7 @@ fn heldout_nrmse(from: usize, to: usize) -> ([f64; 2], [f64; 2]) {
             None
         });
     }
-    let std = |c: usize| lstm_train::data::std(&x.iter().map(|u| u[c]).collect::<Vec<_>>());
+    let std = |c: usize| seakeeping::stats::std_dev(&x.iter().map(|u| u[c]).collect::<Vec<_>>());
     let (mut se, mut sp, mut n) = ([0.0; 2], [0.0; 2], 0usize);
     for i in 0..x.len() - k {
         if let Some(p) = preds[i] {

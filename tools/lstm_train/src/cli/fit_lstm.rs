@@ -266,7 +266,10 @@ fn windowed_val(
         t += stride;
     }
     let col = |c: usize| truth.iter().map(|v| v[c]).collect::<Vec<_>>();
-    let sd = [crate::data::std(&col(0)), crate::data::std(&col(1))];
+    let sd = [
+        seakeeping::stats::std_dev(&col(0)),
+        seakeeping::stats::std_dev(&col(1)),
+    ];
     [
         (se[0] / n as f64).sqrt() / sd[0],
         (se[1] / n as f64).sqrt() / sd[1],

@@ -4,7 +4,7 @@
 use super::{
     steps_of, Inputs, TrajectoryPredictor, FIRST_INSTANT, ROLLING_HORIZONS_S, ROLLING_SPAN_S,
 };
-use crate::data::{self, DT_S};
+use crate::data::DT_S;
 
 /// nRMSE of one predictor: `nrmse[j] = [heave, pitch]` at `horizons_s[j]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,8 +134,8 @@ fn nrmse_rows(
     nh: usize,
 ) -> Vec<PredictorErrors> {
     let sd = [
-        data::std(&truth.iter().map(|v| v[0]).collect::<Vec<_>>()),
-        data::std(&truth.iter().map(|v| v[1]).collect::<Vec<_>>()),
+        seakeeping::stats::std_dev(&truth.iter().map(|v| v[0]).collect::<Vec<_>>()),
+        seakeeping::stats::std_dev(&truth.iter().map(|v| v[1]).collect::<Vec<_>>()),
     ];
     preds
         .iter()

@@ -2,7 +2,7 @@
 //! F16 rounding of the stored file, and the printed table.
 
 use super::series::{window_ends, Series};
-use crate::data::{self, DT_S};
+use crate::data::DT_S;
 use anyhow::Result;
 use predictor_lstm::net::{self, LstmNet};
 use std::time::Instant;
@@ -16,8 +16,8 @@ pub const EVAL_HORIZONS_S: [f64; 6] = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0];
 pub fn evaluate(net: &LstmNet, s: &Series, stride: usize) -> [[[f64; 2]; 6]; 2] {
     let (n, m) = (net.window, net.horizon_steps);
     let sd = [
-        data::std(&s.target.iter().map(|v| v[0]).collect::<Vec<_>>()),
-        data::std(&s.target.iter().map(|v| v[1]).collect::<Vec<_>>()),
+        seakeeping::stats::std_dev(&s.target.iter().map(|v| v[0]).collect::<Vec<_>>()),
+        seakeeping::stats::std_dev(&s.target.iter().map(|v| v[1]).collect::<Vec<_>>()),
     ];
     let ks: Vec<usize> = EVAL_HORIZONS_S
         .iter()

@@ -1,7 +1,7 @@
 //! The records as the windowed network sees them: inputs (clean, or noisy + Eq. 21 filtered) and
 //! clean targets, the pooled normalisation, and the training windows.
 
-use crate::data::{self, Record, DT_S};
+use crate::data::{Record, DT_S};
 use sensor_filter::sensor::{Sensor, SensorParams};
 
 /// A record as the network sees it: inputs (possibly noisy + filtered) and clean targets,
@@ -67,7 +67,7 @@ pub fn pooled_scale(train: &[Series]) -> [f64; 2] {
             .iter()
             .flat_map(|s| s.target.iter().map(move |v| v[c]))
             .collect();
-        *o = data::std(&all);
+        *o = seakeeping::stats::std_dev(&all);
     }
     out
 }
