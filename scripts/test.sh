@@ -30,6 +30,8 @@ stage "set-up detection test (libclang for bindgen)" ./tests/shell/libclang_dete
 stage "no build-machine paths in tracked text" ./tests/shell/no_machine_paths.sh
 stage "system packages" ensure_system_packages
 stage "python venv (fmpy, libcosimpy, xmlschema)" ensure_venv
+stage "cargo fmt --check" cargo fmt --all --check
+stage "cargo clippy --workspace --all-targets -D warnings" cargo clippy --workspace --all-targets -- -D warnings
 FMU_DIR="$(target_dir)/fmu"
 stage "cargo xtask package -> $FMU_DIR" cargo xtask package
 # Release: the packaging step has already built every dependency in release, so the tests

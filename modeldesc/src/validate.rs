@@ -402,7 +402,8 @@ mod tests {
 
     #[test]
     fn each_problem_is_reported() {
-        let cases: Vec<(Box<dyn FnOnce(&mut Builder)>, &str)> = vec![
+        type Case = (Box<dyn FnOnce(&mut Builder)>, &'static str);
+        let cases: Vec<Case> = vec![
             (
                 Box::new(|b| {
                     let _ = b

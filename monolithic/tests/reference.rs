@@ -96,7 +96,6 @@ fn missing_fmu_is_named_by_its_component() {
     for c in &mut sys.components {
         c.fmu = PathBuf::from("no/such/dir").join(c.fmu.file_name().unwrap_or_default());
     }
-    let e = monolithic::model_identifiers(&sys)
-        .expect_err("no FMU files");
+    let e = monolithic::model_identifiers(&sys).expect_err("no FMU files");
     assert!(e.to_string().contains("component barge"), "{e}");
 }

@@ -85,7 +85,8 @@ pub fn fit_resonators(
     let d_omega = if om.len() > 1 { om[1] - om[0] } else { 1.0 };
     // Per band: centre, damping and the principal direction e_j of the band's integrated
     // 2 × 2 cross-spectral matrix [[a, c], [c*, b]] (one wave elevation drives both channels).
-    let mut cand: Vec<(f64, f64, [(f64, f64); 2], f64)> = Vec::new();
+    type Band = (f64, f64, [(f64, f64); 2], f64);
+    let mut cand: Vec<Band> = Vec::new();
     for j in 0..m {
         let (a0, a1) = (edges[j], edges[j + 1]);
         let width = (a1 - a0).max(d_omega);

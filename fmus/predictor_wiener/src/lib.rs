@@ -346,8 +346,8 @@ impl SpectrumSource {
     /// is one of the two).
     pub fn from_parameter(spectrum: f64) -> Result<Self, ModelError> {
         match spectrum {
-            x if x == 0.0 => Ok(SpectrumSource::Preset),
-            x if x == 1.0 => Ok(SpectrumSource::Estimated),
+            0.0 => Ok(SpectrumSource::Preset),
+            1.0 => Ok(SpectrumSource::Estimated),
             x => Err(ModelError::Error(format!(
                 "spectrum: expected 0 (JONSWAP preset) or 1 (estimated from the input), found {x}"
             ))),

@@ -144,11 +144,10 @@ pub(super) fn read_tree(file: &str, xml: &str) -> Result<Elem, ParseError> {
                 };
                 attach(el, &mut stack, &mut root).map_err(|m| err(file, xml, pos, m))?;
             }
-            Event::Text(t) => {
-                if stack.is_empty() && !t.iter().all(|b| b.is_ascii_whitespace()) {
+            Event::Text(t)
+                if stack.is_empty() && !t.iter().all(|b| b.is_ascii_whitespace()) => {
                     return Err(err(file, xml, pos, "text outside the root element"));
                 }
-            }
             Event::Eof => break,
             _ => {}
         }

@@ -48,6 +48,8 @@ pub struct RunStats {
 }
 
 impl RunStats {
+    // One argument per figure of a plain record, filled in one place (the end of a run).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         names: &[String],
         stats: &[StepStats],

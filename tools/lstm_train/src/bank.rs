@@ -124,14 +124,17 @@ impl BankConfig {
     }
 }
 
+/// One sea's records: (input through the chain, clean target), `[heave, pitch]` per sample.
+pub type SeaRecords = (Vec<[f64; 2]>, Vec<[f64; 2]>);
+
 /// Normalised training data of one chain: per sea (input, clean target) in units of `scale`.
 pub struct ChainData {
     pub scale: [f64; 2],
-    pub seas: Vec<(Vec<[f64; 2]>, Vec<[f64; 2]>)>,
+    pub seas: Vec<SeaRecords>,
 }
 
 /// Pooled std of the clean records per channel.
-pub fn pooled_scale(seas: &[(Vec<[f64; 2]>, Vec<[f64; 2]>)]) -> [f64; 2] {
+pub fn pooled_scale(seas: &[SeaRecords]) -> [f64; 2] {
     let mut out = [0.0; 2];
     for (c, o) in out.iter_mut().enumerate() {
         let all: Vec<f64> = seas

@@ -134,12 +134,12 @@ fn tanh(v: f32x4) -> f32x4 {
     let two = f32x4::splat(2.0);
     let large = two * sigmoid(two * v) - f32x4::ONE;
     let s = v * v;
-    let p = (((f32x4::splat(-5.704_988_7e-3) * s + f32x4::splat(2.063_908_9e-2)) * s
+    let p = (((f32x4::splat(-5.704_988_7e-3) * s + f32x4::splat(2.063_909e-2)) * s
         - f32x4::splat(5.373_971_6e-2))
         * s
         + f32x4::splat(1.333_144_2e-1))
         * s
-        - f32x4::splat(3.333_328_2e-1);
+        - f32x4::splat(3.333_328e-1);
     let small = p * s * v + v;
     v.abs().cmp_lt(f32x4::splat(0.625)).blend(small, large)
 }
