@@ -43,6 +43,15 @@ pub struct BargeSeries {
 }
 
 impl BargeSeries {
+    /// `[heave m, pitch rad]` per sample.
+    pub fn motion(&self) -> Vec<[f64; 2]> {
+        self.heave_m
+            .iter()
+            .zip(&self.pitch_rad)
+            .map(|(h, p)| [*h, *p])
+            .collect()
+    }
+
     /// Number of samples N.
     pub fn len(&self) -> usize {
         self.heave_m.len()

@@ -370,3 +370,29 @@ macro_rules! weight_set_selection_tests {
         }
     };
 }
+
+/// RMS error per channel `[heave m, pitch rad]` of predictor `P` at horizon `h_s` on the chain's
+/// `inputs` (0.1 s samples) against the true motion `truth`, over samples from `warmup` on.
+pub fn chain_rmse<P: Predictor>(
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h_s: f64,
+    warmup: usize,
+) -> [f64; 2] {
+    let (mut m, _) = instantiate::<P>(None, h_s, &chain_settings(chain)).unwrap();
+    let k = (h_s / 0.1f64).round() as usize;
+    let (mut se, mut n) = ([0.0; 2], 0.0);
+    for (t, u) in inputs.iter().enumerate() {
+        let (p, _) = m.sample(*u).unwrap();
+        if t >= warmup {
+            if let Some(x) = truth.get(t + k) {
+                for a in 0..2 {
+                    se[a] += (p[a] - x[a]).powi(2);
+                }
+                n += 1.0;
+            }
+        }
+    }
+    se.map(|s| (s / n).sqrt())
+}

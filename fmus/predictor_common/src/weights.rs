@@ -333,3 +333,55 @@ pub fn select_set(
     }
     Ok(i)
 }
+
+/// The resource directory of a network predictor `model`, whose default set is `file`.
+pub fn resource_dir<'a>(
+    ctx: &fmi2_export::InstantiateContext<'a>,
+    model: &str,
+    file: &str,
+) -> Result<&'a Path, fmi2_export::ModelError> {
+    ctx.resource_dir.ok_or_else(|| {
+        fmi2_export::ModelError::Error(format!(
+            "{model}: no resource directory given; {file} is needed"
+        ))
+    })
+}
+
+/// The sets beside the default one: each `<stem>_<tag>` of [`SET_TAGS`] present in `dir`, read
+/// by `read_set`, whose metadata must name the chain its file name says.
+pub fn optional_sets<N>(
+    dir: &Path,
+    stem: &str,
+    read_set: impl Fn(&Path) -> Result<(SetChain, N), fmi2_export::ModelError>,
+) -> Result<Vec<(SetChain, std::sync::Arc<N>)>, fmi2_export::ModelError> {
+    let mut sets = Vec::new();
+    for tag in SET_TAGS.iter().skip(1) {
+        let f = dir.join(set_file(stem, tag));
+        if !f.exists() {
+            continue;
+        }
+        let (chain, net) = read_set(&f)?;
+        if chain.chain.tag() != *tag {
+            return Err(fmi2_export::ModelError::Error(format!(
+                "{}: metadata 'chain' is {}, the file name says {tag}",
+                f.display(),
+                chain.chain.tag()
+            )));
+        }
+        sets.push((chain, std::sync::Arc::new(net)));
+    }
+    Ok(sets)
+}
+
+/// The network of `sets` that `model` uses for the declared `chain` ([`select_set`]).
+pub fn selected<N>(
+    model: &str,
+    sets: &[(SetChain, std::sync::Arc<N>)],
+    chain: &crate::InputChain,
+) -> Result<std::sync::Arc<N>, fmi2_export::ModelError> {
+    let chains: Vec<SetChain> = sets.iter().map(|s| s.0.clone()).collect();
+    let i = select_set(model, &chains, chain)?;
+    sets.get(i)
+        .map(|s| s.1.clone())
+        .ok_or_else(|| fmi2_export::ModelError::Fatal(format!("{model}: weight set {i} missing")))
+}

@@ -2,7 +2,7 @@
 //! predictor beats persistence by far and comes close to the noise-aware optimum's theoretical
 //! error (the 30 s finite-window linear predictor for the same chain, `predictor_wiener`).
 
-use predictor_common::testing::{chain_settings, instantiate};
+use predictor_common::testing::{chain_rmse, instantiate};
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_kalman::Kalman;
 use predictor_wiener::chain::apply_chain;
@@ -17,19 +17,7 @@ fn rmse<P: Predictor>(
     truth: &[[f64; 2]],
     h: f64,
 ) -> [f64; 2] {
-    let (mut m, _) = instantiate::<P>(None, h, &chain_settings(chain)).unwrap();
-    let k = (h / 0.1f64).round() as usize;
-    let (mut se, mut n) = ([0.0; 2], 0.0);
-    for (t, u) in inputs.iter().enumerate() {
-        let (p, _) = m.sample(*u).unwrap();
-        if t >= 600 && t + k < truth.len() {
-            for a in 0..2 {
-                se[a] += (p[a] - truth[t + k][a]).powi(2);
-            }
-            n += 1.0;
-        }
-    }
-    se.map(|s| (s / n).sqrt())
+    chain_rmse::<P>(chain, inputs, truth, h, 600)
 }
 
 #[test]
@@ -41,12 +29,7 @@ fn beats_persistence_on_noisy_filtered_input() {
     };
     let rao = RaoTable::embedded_default();
     let s = generate(&sea, &rao, 9001, 700.0, 0.1);
-    let truth: Vec<[f64; 2]> = s
-        .heave_m
-        .iter()
-        .zip(&s.pitch_rad)
-        .map(|(a, b)| [*a, *b])
-        .collect();
+    let truth = s.motion();
     let chain = InputChain {
         noise_std: [0.063, 0.00239],
         eq21: true,

@@ -28,7 +28,7 @@ pub mod restore;
 pub use net::{LstmState, StreamNet, WeightsError};
 
 use fmi2_export::{InstantiateContext, ModelError};
-use predictor_common::weights::{select_set, SetChain, WeightsFile, SET_TAGS};
+use predictor_common::weights::{self, SetChain, WeightsFile};
 use predictor_common::{Config, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -98,33 +98,15 @@ impl Predictor for LstmStream {
     type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
-        let dir = ctx.resource_dir.ok_or_else(|| {
-            ModelError::Error(format!(
-                "predictor_lstm_stream: no resource directory given; {WEIGHTS_FILE} is needed"
-            ))
-        })?;
+        let dir = weights::resource_dir(ctx, Self::MODEL_IDENTIFIER, WEIGHTS_FILE)?;
         let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
-        for tag in &SET_TAGS[1..] {
-            let f = dir.join(predictor_common::weights::set_file(WEIGHTS_STEM, tag));
-            if f.exists() {
-                let (chain, net) = read_set(&f)?;
-                if chain.chain.tag() != *tag {
-                    return Err(ModelError::Error(format!(
-                        "{}: metadata 'chain' is {}, the file name says {tag}",
-                        f.display(),
-                        chain.chain.tag()
-                    )));
-                }
-                p.sets.push((chain, Arc::new(net)));
-            }
-        }
+        p.sets
+            .extend(weights::optional_sets(dir, WEIGHTS_STEM, read_set)?);
         Ok(p)
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        let chains: Vec<SetChain> = self.sets.iter().map(|s| s.0.clone()).collect();
-        let idx = select_set(Self::MODEL_IDENTIFIER, &chains, &cfg.chain)?;
-        self.net = self.sets[idx].1.clone();
+        self.net = weights::selected(Self::MODEL_IDENTIFIER, &self.sets, &cfg.chain)?;
         if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
             return Err(ModelError::Error(format!(
                 "sample_period: the streaming LSTM was trained at {} s, found {} s",

@@ -2,7 +2,7 @@
 //! its empirical error matches its theoretical error (so the covariances of the chain are
 //! right), it beats persistence, and the clean-input weights it replaces do far worse.
 
-use predictor_common::testing::{chain_settings, instantiate};
+use predictor_common::testing::chain_rmse;
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
@@ -16,19 +16,7 @@ fn rmse<P: Predictor>(
     truth: &[[f64; 2]],
     h: f64,
 ) -> [f64; 2] {
-    let (mut m, _) = instantiate::<P>(None, h, &chain_settings(chain)).unwrap();
-    let k = (h / 0.1f64).round() as usize;
-    let (mut se, mut n) = ([0.0; 2], 0.0);
-    for (t, u) in inputs.iter().enumerate() {
-        let (p, _) = m.sample(*u).unwrap();
-        if t >= 300 && t + k < truth.len() {
-            for a in 0..2 {
-                se[a] += (p[a] - truth[t + k][a]).powi(2);
-            }
-            n += 1.0;
-        }
-    }
-    se.map(|s| (s / n).sqrt())
+    chain_rmse::<P>(chain, inputs, truth, h, 300)
 }
 
 #[test]
@@ -40,12 +28,7 @@ fn beats_persistence_and_matches_its_theory_on_noisy_input() {
     };
     let rao = RaoTable::embedded_default();
     let s = generate(&sea, &rao, 9002, 1500.0, 0.1);
-    let truth: Vec<[f64; 2]> = s
-        .heave_m
-        .iter()
-        .zip(&s.pitch_rad)
-        .map(|(a, b)| [*a, *b])
-        .collect();
+    let truth = s.motion();
     let rs = ResponseSpectrum::new(&sea, &rao);
     for eq21 in [false, true] {
         let chain = InputChain {
