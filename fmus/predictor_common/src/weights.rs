@@ -152,6 +152,18 @@ impl<'a> WeightsFile<'a> {
     }
 
     /// `norm.scale`: the two positive input/output divisors (heave [m], pitch [rad]).
+    /// The one LSTM layer (2 inputs, `hidden` units) under PyTorch's names:
+    /// `[weight_ih, weight_hh, bias_ih, bias_hh]` (gate order i, f, g, o).
+    pub fn lstm_layer(&self, hidden: usize) -> Result<[Vec<f32>; 4], WeightsError> {
+        let h4 = 4 * hidden;
+        Ok([
+            self.tensor("lstm.weight_ih_l0", &[h4, 2])?,
+            self.tensor("lstm.weight_hh_l0", &[h4, hidden])?,
+            self.tensor("lstm.bias_ih_l0", &[h4])?,
+            self.tensor("lstm.bias_hh_l0", &[h4])?,
+        ])
+    }
+
     pub fn scale(&self) -> Result<[f32; 2], WeightsError> {
         match self.tensor("norm.scale", &[2])?.as_slice() {
             [a, b] if *a > 0.0 && *b > 0.0 => Ok([*a, *b]),

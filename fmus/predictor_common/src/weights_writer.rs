@@ -11,6 +11,21 @@ use std::collections::HashMap;
 /// (name, shape, data) of one tensor.
 pub type NamedTensor = (String, Vec<usize>, Vec<f32>);
 
+/// The one LSTM layer (2 inputs, `hidden` units) under PyTorch's names, as
+/// [`crate::weights::WeightsFile::lstm_layer`] reads it back.
+pub fn lstm_layer_tensors(
+    hidden: usize,
+    [w_ih, w_hh, b_ih, b_hh]: [&[f32]; 4],
+) -> Vec<NamedTensor> {
+    let h4 = 4 * hidden;
+    vec![
+        ("lstm.weight_ih_l0".into(), vec![h4, 2], w_ih.to_vec()),
+        ("lstm.weight_hh_l0".into(), vec![h4, hidden], w_hh.to_vec()),
+        ("lstm.bias_ih_l0".into(), vec![h4], b_ih.to_vec()),
+        ("lstm.bias_hh_l0".into(), vec![h4], b_hh.to_vec()),
+    ]
+}
+
 /// Serialise tensors and metadata to safetensors bytes, storing every tensor as `dtype`
 /// (`Dtype::F32`, or `Dtype::F16` rounded to nearest even); another dtype is an error naming
 /// the tensor.

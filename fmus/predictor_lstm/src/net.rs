@@ -74,8 +74,9 @@ impl LstmNet {
         let window = w.size("window")?;
         let horizon_steps = w.size("horizon_steps")?;
         let get = |name: &str, shape: &[usize]| w.tensor(name, shape);
-        let (h4, m2) = (4 * hidden, 2 * horizon_steps);
+        let m2 = 2 * horizon_steps;
         let scale = w.scale()?;
+        let [w_ih, w_hh, b_ih, b_hh] = w.lstm_layer(hidden)?;
         Ok(LstmNet {
             hidden,
             fc,
@@ -85,10 +86,10 @@ impl LstmNet {
             scale: [scale[0] as f64, scale[1] as f64],
             trained_by: w.text("trained_by"),
             training: w.text("training"),
-            w_ih: get("lstm.weight_ih_l0", &[h4, 2])?,
-            w_hh: get("lstm.weight_hh_l0", &[h4, hidden])?,
-            b_ih: get("lstm.bias_ih_l0", &[h4])?,
-            b_hh: get("lstm.bias_hh_l0", &[h4])?,
+            w_ih,
+            w_hh,
+            b_ih,
+            b_hh,
             fc1_w: get("fc1.weight", &[fc, hidden])?,
             fc1_b: get("fc1.bias", &[fc])?,
             fc2_w: get("fc2.weight", &[fc, fc])?,
@@ -100,17 +101,12 @@ impl LstmNet {
 
     /// All tensors with their names and shapes (the file's content).
     pub fn to_tensors(&self) -> Vec<NamedTensor> {
-        let (h, f, h4, m2) = (
-            self.hidden,
-            self.fc,
-            4 * self.hidden,
-            2 * self.horizon_steps,
+        let (h, f, m2) = (self.hidden, self.fc, 2 * self.horizon_steps);
+        let mut t = predictor_common::weights_writer::lstm_layer_tensors(
+            h,
+            [&self.w_ih, &self.w_hh, &self.b_ih, &self.b_hh],
         );
-        vec![
-            ("lstm.weight_ih_l0".into(), vec![h4, 2], self.w_ih.clone()),
-            ("lstm.weight_hh_l0".into(), vec![h4, h], self.w_hh.clone()),
-            ("lstm.bias_ih_l0".into(), vec![h4], self.b_ih.clone()),
-            ("lstm.bias_hh_l0".into(), vec![h4], self.b_hh.clone()),
+        t.extend([
             ("fc1.weight".into(), vec![f, h], self.fc1_w.clone()),
             ("fc1.bias".into(), vec![f], self.fc1_b.clone()),
             ("fc2.weight".into(), vec![f, f], self.fc2_w.clone()),
@@ -122,7 +118,8 @@ impl LstmNet {
                 vec![2],
                 vec![self.scale[0] as f32, self.scale[1] as f32],
             ),
-        ]
+        ]);
+        t
     }
 
     /// The metadata strings.
