@@ -28,6 +28,38 @@ fn dims(lg: &Layout, lc: &Layout) -> Result<(usize, usize)> {
     Ok((b, h))
 }
 
+/// Forward pass of an element-wise cell op: `out[r, j] = f(gate row r, state[r, j], j)`.
+fn forward(
+    (s1, l1): (&CpuStorage, &Layout),
+    (s2, l2): (&CpuStorage, &Layout),
+    state: &str,
+    f: impl Fn(&[f32], f32, usize) -> f32,
+) -> Result<(CpuStorage, Shape)> {
+    let (b, h) = dims(l1, l2)?;
+    let (g, x) = (slice(s1, l1, "gates")?, slice(s2, l2, state)?);
+    let out: Vec<f32> = g
+        .chunks_exact(4 * h)
+        .zip(x.chunks_exact(h))
+        .take(b)
+        .flat_map(|(gr, xr)| xr.iter().enumerate().map(move |(j, &xj)| (gr, xj, j)))
+        .map(|(gr, xj, j)| f(gr, xj, j))
+        .collect();
+    Ok((CpuStorage::F32(out), Shape::from((b, h))))
+}
+
+/// The gradients of a cell op as tensors: gates [B, 4H] and state [B, H].
+fn grads(
+    dg: Vec<f32>,
+    ds: Vec<f32>,
+    (b, h): (usize, usize),
+    like: &Tensor,
+) -> Result<(Option<Tensor>, Option<Tensor>)> {
+    Ok((
+        Some(Tensor::from_vec(dg, (b, 4 * h), like.device())?),
+        Some(Tensor::from_vec(ds, (b, h), like.device())?),
+    ))
+}
+
 fn data(t: &Tensor) -> Result<Vec<f32>> {
     t.flatten_all()?.to_vec1::<f32>()
 }
@@ -46,16 +78,10 @@ impl CustomOp2 for CellC {
         s2: &CpuStorage,
         l2: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
-        let (b, h) = dims(l1, l2)?;
-        let (g, c0) = (slice(s1, l1, "gates")?, slice(s2, l2, "c_prev")?);
-        let mut out = vec![0f32; b * h];
-        for r in 0..b {
-            let gr = &g[r * 4 * h..(r + 1) * 4 * h];
-            for j in 0..h {
-                out[r * h + j] = next_c(gr[j], gr[h + j], gr[2 * h + j], c0[r * h + j]);
-            }
-        }
-        Ok((CpuStorage::F32(out), Shape::from((b, h))))
+        let h = l2.shape().dims2()?.1;
+        forward((s1, l1), (s2, l2), "c_prev", |gr, c0, j| {
+            next_c(gr[j], gr[h + j], gr[2 * h + j], c0)
+        })
     }
     fn bwd(
         &self,
@@ -80,10 +106,7 @@ impl CustomOp2 for CellC {
                 dc0[r * h + j] = d * sf;
             }
         }
-        Ok((
-            Some(Tensor::from_vec(dg, (b, 4 * h), g.device())?),
-            Some(Tensor::from_vec(dc0, (b, h), g.device())?),
-        ))
+        grads(dg, dc0, (b, h), g)
     }
 }
 
@@ -101,15 +124,8 @@ impl CustomOp2 for CellH {
         s2: &CpuStorage,
         l2: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
-        let (b, h) = dims(l1, l2)?;
-        let (g, c) = (slice(s1, l1, "gates")?, slice(s2, l2, "c")?);
-        let mut out = vec![0f32; b * h];
-        for r in 0..b {
-            for j in 0..h {
-                out[r * h + j] = next_h(g[r * 4 * h + 3 * h + j], c[r * h + j]);
-            }
-        }
-        Ok((CpuStorage::F32(out), Shape::from((b, h))))
+        let h = l2.shape().dims2()?.1;
+        forward((s1, l1), (s2, l2), "c", |gr, c, j| next_h(gr[3 * h + j], c))
     }
     fn bwd(
         &self,
@@ -131,9 +147,6 @@ impl CustomOp2 for CellH {
                 dc[r * h + j] = d * so * (1.0 - tc * tc);
             }
         }
-        Ok((
-            Some(Tensor::from_vec(dg, (b, 4 * h), g.device())?),
-            Some(Tensor::from_vec(dc, (b, h), g.device())?),
-        ))
+        grads(dg, dc, (b, h), g)
     }
 }
