@@ -397,3 +397,26 @@ pub fn selected<N>(
         .map(|s| s.1.clone())
         .ok_or_else(|| fmi2_export::ModelError::Fatal(format!("{model}: weight set {i} missing")))
 }
+
+/// A network (`what`, for messages) trained at `dt_s` with a trajectory of `steps` samples
+/// serves only that sample period, and horizons up to `steps · dt_s`.
+pub fn check_trained_for(
+    what: &str,
+    dt_s: f64,
+    steps: usize,
+    sample_period_s: f64,
+    horizon_s: f64,
+) -> Result<(), fmi2_export::ModelError> {
+    if (sample_period_s - dt_s).abs() > 1e-9 {
+        return Err(fmi2_export::ModelError::Error(format!(
+            "sample_period: the {what} was trained at {dt_s} s, found {sample_period_s} s"
+        )));
+    }
+    let max_h = steps as f64 * dt_s;
+    if horizon_s > max_h + 1e-9 {
+        return Err(fmi2_export::ModelError::Error(format!(
+            "horizon: the {what} predicts at most {max_h} s, found {horizon_s} s"
+        )));
+    }
+    Ok(())
+}

@@ -11,14 +11,8 @@ use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use seakeeping::synth::generate;
 
-fn rmse<P: Predictor>(
-    chain: &InputChain,
-    inputs: &[[f64; 2]],
-    truth: &[[f64; 2]],
-    h: f64,
-) -> [f64; 2] {
-    chain_rmse::<P>(chain, inputs, truth, h, 600)
-}
+/// Samples before the error is counted.
+const WARMUP: usize = 600;
 
 #[test]
 fn beats_persistence_on_noisy_filtered_input() {
@@ -38,8 +32,8 @@ fn beats_persistence_on_noisy_filtered_input() {
     let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 77);
     let rs = ResponseSpectrum::new(&sea, &rao);
     for h in [1.0, 3.0] {
-        let kal = rmse::<Kalman>(&chain, &inputs, &truth, h);
-        let per = rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h);
+        let kal = chain_rmse::<Kalman>(&chain, &inputs, &truth, h, WARMUP);
+        let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h, WARMUP);
         let opt = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true)
             .unwrap()
             .error_std;

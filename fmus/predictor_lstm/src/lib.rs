@@ -87,20 +87,14 @@ impl Predictor for Lstm {
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
         // Clean-fitted weights are never used on another chain: the chain picks the set.
         self.net = weights::selected(Self::MODEL_IDENTIFIER, &self.sets, &cfg.chain)?;
-        if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
-            return Err(ModelError::Error(format!(
-                "sample_period: the LSTM was trained at {} s, found {} s",
-                self.net.dt_s, cfg.sample_period_s
-            )));
-        }
-        if cfg.horizon_s > self.net.horizon_steps as f64 * self.net.dt_s + 1e-9 {
-            return Err(ModelError::Error(format!(
-                "horizon: the LSTM predicts at most {} s, found {} s",
-                self.net.horizon_steps as f64 * self.net.dt_s,
-                cfg.horizon_s
-            )));
-        }
-        Ok(())
+        let n = &self.net;
+        weights::check_trained_for(
+            "LSTM",
+            n.dt_s,
+            n.horizon_steps,
+            cfg.sample_period_s,
+            cfg.horizon_s,
+        )
     }
 
     fn history_len(&self) -> usize {

@@ -107,19 +107,14 @@ impl Predictor for LstmStream {
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
         self.net = weights::selected(Self::MODEL_IDENTIFIER, &self.sets, &cfg.chain)?;
-        if (cfg.sample_period_s - self.net.dt_s).abs() > 1e-9 {
-            return Err(ModelError::Error(format!(
-                "sample_period: the streaming LSTM was trained at {} s, found {} s",
-                self.net.dt_s, cfg.sample_period_s
-            )));
-        }
-        let max_h = self.net.horizon_steps as f64 * self.net.dt_s;
-        if cfg.horizon_s > max_h + 1e-9 {
-            return Err(ModelError::Error(format!(
-                "horizon: the streaming LSTM predicts at most {max_h} s, found {} s",
-                cfg.horizon_s
-            )));
-        }
+        let n = &self.net;
+        weights::check_trained_for(
+            "streaming LSTM",
+            n.dt_s,
+            n.horizon_steps,
+            cfg.sample_period_s,
+            cfg.horizon_s,
+        )?;
         self.state = LstmState::zeros(self.net.hidden);
         Ok(())
     }

@@ -3,21 +3,15 @@
 //! right), it beats persistence, and the clean-input weights it replaces do far worse.
 
 use predictor_common::testing::chain_rmse;
-use predictor_common::{InputChain, Persistence, Predictor};
+use predictor_common::{InputChain, Persistence};
 use predictor_wiener::chain::apply_chain;
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use seakeeping::synth::generate;
 
-fn rmse<P: Predictor>(
-    chain: &InputChain,
-    inputs: &[[f64; 2]],
-    truth: &[[f64; 2]],
-    h: f64,
-) -> [f64; 2] {
-    chain_rmse::<P>(chain, inputs, truth, h, 300)
-}
+/// Samples before the error is counted.
+const WARMUP: usize = 300;
 
 #[test]
 fn beats_persistence_and_matches_its_theory_on_noisy_input() {
@@ -38,9 +32,9 @@ fn beats_persistence_and_matches_its_theory_on_noisy_input() {
         };
         let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 78);
         let h = 2.0;
-        let wie = rmse::<Wiener>(&chain, &inputs, &truth, h);
-        let clean_weights = rmse::<Wiener>(&InputChain::CLEAN, &inputs, &truth, h);
-        let per = rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h);
+        let wie = chain_rmse::<Wiener>(&chain, &inputs, &truth, h, WARMUP);
+        let clean_weights = chain_rmse::<Wiener>(&InputChain::CLEAN, &inputs, &truth, h, WARMUP);
+        let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h, WARMUP);
         let theory = wiener_weights_chain(&rs, &chain, 300, 0.1, h, true)
             .unwrap()
             .error_std;
