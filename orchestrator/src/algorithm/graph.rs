@@ -132,26 +132,39 @@ fn cycle_through(start: usize, adj: &[Vec<usize>], allowed: &[bool]) -> Vec<usiz
     vec![start]
 }
 
-/// Analyse `edges` between `mds.len()` instances called `names`.
-pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Analysis {
-    let ni = mds.len();
-    // ---- variable graph ----
-    fn vid(inst: usize, var: &str, vnodes: &mut Vec<(usize, String)>) -> usize {
-        if let Some(p) = vnodes.iter().position(|(i, v)| *i == inst && v == var) {
-            p
-        } else {
-            vnodes.push((inst, var.to_string()));
-            vnodes.len() - 1
-        }
+/// A variable node: the instance index and the variable name.
+type VarNode = (usize, String);
+
+/// Index of the node for `inst.var` in `vnodes`, appending it when new.
+fn var_node(inst: usize, var: &str, vnodes: &mut Vec<VarNode>) -> usize {
+    if let Some(p) = vnodes.iter().position(|(i, v)| *i == inst && v == var) {
+        p
+    } else {
+        vnodes.push((inst, var.to_string()));
+        vnodes.len() - 1
     }
-    let mut vn: Vec<(usize, String)> = Vec::new();
+}
+
+/// Variable nodes for every connected variable, in first-seen order, and one edge per
+/// connection (output node → input node).
+fn connection_edges(edges: &[Edge]) -> (Vec<VarNode>, Vec<(usize, usize)>) {
+    let mut vn: Vec<VarNode> = Vec::new();
     let mut vedges: Vec<(usize, usize)> = Vec::new();
     for e in edges {
-        let a = vid(e.from, e.from_var, &mut vn);
-        let b = vid(e.to, e.to_var, &mut vn);
+        let a = var_node(e.from, e.from_var, &mut vn);
+        let b = var_node(e.to, e.to_var, &mut vn);
         vedges.push((a, b));
     }
-    // inside an instance: connected input -> connected output when it feeds through
+    (vn, vedges)
+}
+
+/// Edges inside an instance: connected input → connected output of the same instance where
+/// the output depends directly on the input.
+fn feedthrough_edges(
+    mds: &[&ModelDescription],
+    edges: &[Edge],
+    vn: &[VarNode],
+) -> Vec<(usize, usize)> {
     let inputs: Vec<usize> = (0..vn.len())
         .filter(|&k| edges.iter().any(|e| e.to == vn[k].0 && e.to_var == vn[k].1))
         .collect();
@@ -162,32 +175,56 @@ pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Ana
                 .any(|e| e.from == vn[k].0 && e.from_var == vn[k].1)
         })
         .collect();
+    let mut out = Vec::new();
     for &u in &inputs {
         for &y in &outputs {
             if vn[u].0 == vn[y].0 {
                 if let Some(md) = mds.get(vn[u].0) {
                     if md.output_depends_on(&vn[y].1, &vn[u].1) {
-                        vedges.push((u, y));
+                        out.push((u, y));
                     }
                 }
             }
         }
     }
-    let mut vadj = vec![Vec::new(); vn.len()];
-    for &(a, b) in &vedges {
-        if !vadj[a].contains(&b) {
-            vadj[a].push(b);
+    out
+}
+
+/// Adjacency lists over `n` nodes from an edge list, duplicate edges dropped, first-seen order.
+fn adjacency(n: usize, pairs: &[(usize, usize)]) -> Vec<Vec<usize>> {
+    let mut adj = vec![Vec::new(); n];
+    for &(a, b) in pairs {
+        if !adj[a].contains(&b) {
+            adj[a].push(b);
         }
     }
-    let mut algebraic_loops = Vec::new();
-    for comp in tarjan(vn.len(), &vadj) {
+    adj
+}
+
+/// The variable graph: its nodes and adjacency (connections, then feedthrough inside instances).
+fn variable_graph(mds: &[&ModelDescription], edges: &[Edge]) -> (Vec<VarNode>, Vec<Vec<usize>>) {
+    let (vn, mut vedges) = connection_edges(edges);
+    vedges.extend(feedthrough_edges(mds, edges, &vn));
+    let vadj = adjacency(vn.len(), &vedges);
+    (vn, vadj)
+}
+
+/// Algebraic loops of the variable graph: one cycle of `instance.variable` names (closed by
+/// repeating its first name) per cyclic SCC, with the instances involved; sorted by the names.
+fn algebraic_loops(
+    names: &[&str],
+    vn: &[VarNode],
+    vadj: &[Vec<usize>],
+) -> Vec<(Vec<String>, Vec<usize>)> {
+    let mut loops = Vec::new();
+    for comp in tarjan(vn.len(), vadj) {
         let self_loop = comp.len() == 1 && vadj[comp[0]].contains(&comp[0]);
         if comp.len() > 1 || self_loop {
             let mut allowed = vec![false; vn.len()];
             for &c in &comp {
                 allowed[c] = true;
             }
-            let cyc = cycle_through(comp[0], &vadj, &allowed);
+            let cyc = cycle_through(comp[0], vadj, &allowed);
             let mut vars: Vec<String> = cyc
                 .iter()
                 .map(|&k| format!("{}.{}", names.get(vn[k].0).copied().unwrap_or("?"), vn[k].1))
@@ -198,12 +235,16 @@ pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Ana
             let mut insts: Vec<usize> = comp.iter().map(|&k| vn[k].0).collect();
             insts.sort_unstable();
             insts.dedup();
-            algebraic_loops.push((vars, insts));
+            loops.push((vars, insts));
         }
     }
-    algebraic_loops.sort_by(|a, b| a.0.cmp(&b.0));
+    loops.sort_by(|a, b| a.0.cmp(&b.0));
+    loops
+}
 
-    // ---- instance graph ----
+/// The instance graph over `ni` instances: adjacency (an edge per connected pair) and which
+/// instances connect to themselves.
+fn instance_graph(ni: usize, edges: &[Edge]) -> (Vec<Vec<usize>>, Vec<bool>) {
     let mut iadj = vec![Vec::new(); ni];
     let mut self_loop = vec![false; ni];
     for e in edges {
@@ -214,14 +255,19 @@ pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Ana
             iadj[e.from].push(e.to);
         }
     }
-    let comps = tarjan(ni, &iadj);
+    (iadj, self_loop)
+}
+
+/// Topological order of the condensation of `iadj` into `comps` (Kahn's algorithm, the ready
+/// component with the smallest member index first); indices into `comps`.
+fn condensation_order(iadj: &[Vec<usize>], comps: &[Vec<usize>]) -> Vec<usize> {
+    let ni = iadj.len();
     let mut comp_of = vec![0usize; ni];
     for (c, m) in comps.iter().enumerate() {
         for &i in m {
             comp_of[i] = c;
         }
     }
-    // condensation: Kahn, ready set ordered by smallest member index
     let nc = comps.len();
     let mut indeg = vec![0usize; nc];
     let mut cadj = vec![Vec::new(); nc];
@@ -247,47 +293,71 @@ pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Ana
             indeg[d] -= 1;
         }
     }
-    // strong edges: A -> B where B's input feeds through to one of B's connected outputs
-    let strong = |a: usize, b: usize| -> bool {
-        edges.iter().any(|e| {
-            e.from == a
-                && e.to == b
-                && edges.iter().any(|o| {
-                    o.from == b
-                        && mds
-                            .get(b)
-                            .is_some_and(|md| md.output_depends_on(o.from_var, e.to_var))
-                })
-        })
-    };
-    let mut order = Vec::new();
-    for c in corder {
-        let members = &comps[c];
-        let coupled = members.len() > 1 || self_loop[members[0]];
-        let mut placed: Vec<usize> = Vec::new();
-        let mut left: Vec<usize> = members.clone();
-        while !left.is_empty() {
-            let score = |x: usize| -> (usize, usize, usize) {
-                let strong_in = left.iter().filter(|&&y| y != x && strong(y, x)).count();
-                let weak_in = left
-                    .iter()
-                    .filter(|&&y| y != x && iadj[y].contains(&x))
-                    .count();
-                (strong_in, weak_in, x)
-            };
-            let best = left
+    corder
+}
+
+/// True when the edge A → B is strong: an input of B fed from A passes straight through B
+/// to one of B's connected outputs.
+fn is_strong(mds: &[&ModelDescription], edges: &[Edge], a: usize, b: usize) -> bool {
+    edges.iter().any(|e| {
+        e.from == a
+            && e.to == b
+            && edges.iter().any(|o| {
+                o.from == b
+                    && mds
+                        .get(b)
+                        .is_some_and(|md| md.output_depends_on(o.from_var, e.to_var))
+            })
+    })
+}
+
+/// Stepping order of one SCC's `members`: repeatedly place the member with the fewest strong,
+/// then weak, incoming edges from members not yet placed, then the lowest index.
+fn order_members(
+    members: &[usize],
+    iadj: &[Vec<usize>],
+    strong: impl Fn(usize, usize) -> bool,
+) -> Vec<usize> {
+    let mut placed: Vec<usize> = Vec::new();
+    let mut left: Vec<usize> = members.to_vec();
+    while !left.is_empty() {
+        let score = |x: usize| -> (usize, usize, usize) {
+            let strong_in = left.iter().filter(|&&y| y != x && strong(y, x)).count();
+            let weak_in = left
                 .iter()
-                .copied()
-                .min_by_key(|&x| score(x))
-                .unwrap_or(left[0]);
-            placed.push(best);
-            left.retain(|&x| x != best);
-        }
-        order.push(Unit {
-            members: placed,
-            coupled,
-        });
+                .filter(|&&y| y != x && iadj[y].contains(&x))
+                .count();
+            (strong_in, weak_in, x)
+        };
+        let best = left
+            .iter()
+            .copied()
+            .min_by_key(|&x| score(x))
+            .unwrap_or(left[0]);
+        placed.push(best);
+        left.retain(|&x| x != best);
     }
+    placed
+}
+
+/// Analyse `edges` between `mds.len()` instances called `names`.
+pub fn analyse(names: &[&str], mds: &[&ModelDescription], edges: &[Edge]) -> Analysis {
+    let (vn, vadj) = variable_graph(mds, edges);
+    let algebraic_loops = algebraic_loops(names, &vn, &vadj);
+
+    let (iadj, self_loop) = instance_graph(mds.len(), edges);
+    let comps = tarjan(mds.len(), &iadj);
+    let strong = |a: usize, b: usize| is_strong(mds, edges, a, b);
+    let order = condensation_order(&iadj, &comps)
+        .into_iter()
+        .map(|c| {
+            let members = &comps[c];
+            Unit {
+                members: order_members(members, &iadj, strong),
+                coupled: members.len() > 1 || self_loop[members[0]],
+            }
+        })
+        .collect();
     Analysis {
         order,
         algebraic_loops,
