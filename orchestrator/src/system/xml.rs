@@ -180,36 +180,152 @@ fn open(
     })
 }
 
+/// Byte offset of the next tag: the reader's position with the whitespace it trims skipped.
+fn next_tag_offset(reader: &NsReader<&[u8]>, text: &str) -> u64 {
+    let at = (reader.buffer_position() as usize).min(text.len());
+    let rest = text.get(at..).unwrap_or("");
+    (at + rest.len() - rest.trim_start().len()) as u64
+}
+
+/// The element tree as it is read: the open elements, the finished root, the line counter.
+struct Builder<'a> {
+    file: &'a str,
+    text: &'a str,
+    stack: Vec<Element>,
+    root: Option<Element>,
+    lines: Lines<'a>,
+}
+
+impl<'a> Builder<'a> {
+    /// An empty tree for `text`, read from `file`.
+    fn new(file: &'a str, text: &'a str) -> Self {
+        Builder {
+            file,
+            text,
+            stack: Vec::new(),
+            root: None,
+            lines: Lines {
+                text: text.as_bytes(),
+                pos: 0,
+                line: 1,
+            },
+        }
+    }
+
+    /// An error at byte `offset`.
+    fn err(&self, offset: u64, message: String) -> SystemError {
+        xml_err(self.file, self.text, offset, message)
+    }
+
+    /// A new element from start tag `e` at `offset`, refused past [`MAX_DEPTH`].
+    fn open_checked(
+        &mut self,
+        reader: &NsReader<&[u8]>,
+        e: &BytesStart,
+        offset: u64,
+    ) -> Result<Element, SystemError> {
+        if self.stack.len() >= MAX_DEPTH {
+            return Err(self.err(
+                offset,
+                format!(
+                    "elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"
+                ),
+            ));
+        }
+        let line = self.lines.at(offset as usize);
+        open(reader, e, self.file, self.text, offset, line)
+    }
+
+    /// A finished element: a child of the open element, or the root; a second root is refused.
+    fn attach(&mut self, el: Element, offset: u64) -> Result<(), SystemError> {
+        match self.stack.last_mut() {
+            Some(parent) => parent.children.push(el),
+            None if self.root.is_none() => self.root = Some(el),
+            None => return Err(self.err(offset, "a second root element".into())),
+        }
+        Ok(())
+    }
+
+    /// An end tag: close the open element.
+    fn close(&mut self, offset: u64) -> Result<(), SystemError> {
+        let Some(el) = self.stack.pop() else {
+            return Err(self.err(offset, "end tag without start tag".into()));
+        };
+        self.attach(el, offset)
+    }
+
+    /// Text: appended, trimmed, to the open element; outside the root only whitespace is allowed.
+    fn add_text(&mut self, s: &str, offset: u64) -> Result<(), SystemError> {
+        match self.stack.last_mut() {
+            Some(parent) => parent.text.push_str(s.trim()),
+            None if s.trim().is_empty() => {}
+            None => return Err(self.err(offset, "text outside the root element".into())),
+        }
+        Ok(())
+    }
+
+    /// Handle one event; `Ok(false)` at the end of the document.
+    fn event(
+        &mut self,
+        reader: &NsReader<&[u8]>,
+        ev: Event,
+        offset: u64,
+    ) -> Result<bool, SystemError> {
+        match ev {
+            Event::Start(e) => {
+                let el = self.open_checked(reader, &e, offset)?;
+                self.stack.push(el);
+            }
+            Event::Empty(e) => {
+                let el = self.open_checked(reader, &e, offset)?;
+                self.attach(el, offset)?;
+            }
+            Event::End(_) => self.close(offset)?,
+            Event::Text(t) => {
+                let s = t
+                    .unescape()
+                    .map_err(|err| self.err(offset, err.to_string()))?;
+                self.add_text(&s, offset)?;
+            }
+            Event::CData(t) => {
+                if let Some(parent) = self.stack.last_mut() {
+                    parent.text.push_str(&String::from_utf8_lossy(&t));
+                }
+            }
+            Event::Eof => return Ok(false),
+            _ => {}
+        }
+        Ok(true)
+    }
+
+    /// The root, once the document has ended; an unclosed element or no root is refused.
+    fn finish(self) -> Result<Element, SystemError> {
+        if let Some(open) = self.stack.last() {
+            return Err(SystemError::Xml {
+                file: self.file.to_string(),
+                line: line_of(self.text, self.text.len()),
+                message: format!(
+                    "unexpected end of file: <{}> opened at line {} is not closed",
+                    open.qname, open.line
+                ),
+            });
+        }
+        self.root.ok_or_else(|| SystemError::Xml {
+            file: self.file.to_string(),
+            line: 1,
+            message: "no root element".into(),
+        })
+    }
+}
+
 /// Parse a whole document into its root element. `file` only names the source in messages.
 pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
     let mut reader = NsReader::from_str(text);
     reader.config_mut().trim_text(true);
-    let mut stack: Vec<Element> = Vec::new();
-    let mut root: Option<Element> = None;
-    let mut lines = Lines {
-        text: text.as_bytes(),
-        pos: 0,
-        line: 1,
-    };
-    let too_deep = |offset: u64| {
-        xml_err(
-            file,
-            text,
-            offset,
-            format!(
-                "elements nested more than {MAX_DEPTH} deep; at most {MAX_DEPTH} levels accepted"
-            ),
-        )
-    };
+    let mut tree = Builder::new(file, text);
     loop {
-        // Skip the whitespace the reader trims, so the offset is that of the next tag.
-        let offset = {
-            let at = (reader.buffer_position() as usize).min(text.len());
-            let rest = text.get(at..).unwrap_or("");
-            (at + rest.len() - rest.trim_start().len()) as u64
-        };
-        let ev = reader.read_event();
-        let ev = match ev {
+        let offset = next_tag_offset(&reader, text);
+        let ev = match reader.read_event() {
             Ok(x) => x,
             Err(err) => {
                 return Err(xml_err(
@@ -220,85 +336,11 @@ pub fn parse(file: &str, text: &str) -> Result<Element, SystemError> {
                 ))
             }
         };
-        match ev {
-            Event::Start(e) => {
-                if stack.len() >= MAX_DEPTH {
-                    return Err(too_deep(offset));
-                }
-                let el = open(&reader, &e, file, text, offset, lines.at(offset as usize))?;
-                stack.push(el);
-            }
-            Event::Empty(e) => {
-                if stack.len() >= MAX_DEPTH {
-                    return Err(too_deep(offset));
-                }
-                let el = open(&reader, &e, file, text, offset, lines.at(offset as usize))?;
-                match stack.last_mut() {
-                    Some(parent) => parent.children.push(el),
-                    None if root.is_none() => root = Some(el),
-                    None => {
-                        return Err(xml_err(file, text, offset, "a second root element".into()))
-                    }
-                }
-            }
-            Event::End(_) => {
-                let Some(el) = stack.pop() else {
-                    return Err(xml_err(
-                        file,
-                        text,
-                        offset,
-                        "end tag without start tag".into(),
-                    ));
-                };
-                match stack.last_mut() {
-                    Some(parent) => parent.children.push(el),
-                    None if root.is_none() => root = Some(el),
-                    None => {
-                        return Err(xml_err(file, text, offset, "a second root element".into()))
-                    }
-                }
-            }
-            Event::Text(t) => {
-                let s = t
-                    .unescape()
-                    .map_err(|err| xml_err(file, text, offset, err.to_string()))?;
-                match stack.last_mut() {
-                    Some(parent) => parent.text.push_str(s.trim()),
-                    None if s.trim().is_empty() => {}
-                    None => {
-                        return Err(xml_err(
-                            file,
-                            text,
-                            offset,
-                            "text outside the root element".into(),
-                        ))
-                    }
-                }
-            }
-            Event::CData(t) => {
-                if let Some(parent) = stack.last_mut() {
-                    parent.text.push_str(&String::from_utf8_lossy(&t));
-                }
-            }
-            Event::Eof => break,
-            _ => {}
+        if !tree.event(&reader, ev, offset)? {
+            break;
         }
     }
-    if let Some(open) = stack.last() {
-        return Err(SystemError::Xml {
-            file: file.to_string(),
-            line: line_of(text, text.len()),
-            message: format!(
-                "unexpected end of file: <{}> opened at line {} is not closed",
-                open.qname, open.line
-            ),
-        });
-    }
-    root.ok_or_else(|| SystemError::Xml {
-        file: file.to_string(),
-        line: 1,
-        message: "no root element".into(),
-    })
+    tree.finish()
 }
 
 #[cfg(test)]
