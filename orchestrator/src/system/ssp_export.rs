@@ -164,6 +164,19 @@ enum Frame {
     Other,
 }
 
+/// Where a tag is in the source and which namespace it is in.
+#[derive(Debug, Clone, Copy)]
+struct TagAt {
+    /// Byte offset of the tag's `<`.
+    before: usize,
+    /// Byte offset just past the tag's `>`.
+    after: usize,
+    /// The tag is in the SSD namespace.
+    in_ssd: bool,
+    /// The tag is in the SSC namespace.
+    in_ssc: bool,
+}
+
 struct Rewriter<'a> {
     file: &'a str,
     text: &'a str,
@@ -250,6 +263,7 @@ impl Rewriter<'_> {
         ws
     }
 
+    /// Copy the source to the output, rewriting it as the module documentation describes.
     fn run(mut self) -> Result<String, SystemError> {
         let mut reader = NsReader::from_str(self.text);
         reader.config_mut().trim_text(false);
@@ -263,7 +277,12 @@ impl Rewriter<'_> {
             let in_ssd = matches!(&ns, ResolveResult::Bound(n) if n.as_ref() == NS_SSD.as_bytes());
             let in_ssc = matches!(&ns, ResolveResult::Bound(n) if n.as_ref() == NS_SSC.as_bytes());
             drop(ns);
-            let after = reader.buffer_position() as usize;
+            let at = TagAt {
+                before,
+                after: reader.buffer_position() as usize,
+                in_ssd,
+                in_ssc,
+            };
             match ev {
                 Event::Eof => {
                     self.copy(last, self.text.len());
@@ -271,133 +290,161 @@ impl Rewriter<'_> {
                 }
                 Event::Start(ref e) | Event::Empty(ref e) => {
                     let empty = matches!(ev, Event::Empty(_));
-                    let local = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
-                    // the text up to this tag
-                    self.copy(last, before);
-                    if let Some(d) = self.skipping {
-                        if !empty {
-                            self.skipping = Some(d + 1);
-                        }
-                        last = after;
-                        continue;
-                    }
-                    let parent = self.stack.last().cloned();
-                    let indent = self.indent_at(before, "");
-                    // insertions before this child
-                    if matches!(parent, Some(Frame::Component(_))) {
-                        let ws = self.take_trailing_ws();
-                        self.component_before(in_ssd.then_some(local.as_str()), &indent);
-                        self.out.push_str(&ws);
-                        if in_ssd && local == "ParameterBindings" {
-                            // the component's own bindings: replaced by the merged set
-                            if empty {
-                                last = after;
-                                self.trim_blank_line(&mut last);
-                            } else {
-                                self.skipping = Some(1);
-                                last = after;
-                            }
-                            continue;
-                        }
-                    }
-                    if matches!(parent, Some(Frame::Root))
-                        && !self.experiment_seen
-                        && !((in_ssd || in_ssc)
-                            && matches!(
-                                local.as_str(),
-                                "System" | "DefaultExperiment" | "Enumerations" | "Units"
-                            ))
-                    {
-                        // no default experiment in the source: add one here, before MetaData /
-                        // Annotations of the root
-                        if let Some(h) = self.base_step {
-                            let inner = format!("{indent}    ");
-                            let ws = self.take_trailing_ws();
-                            self.out.push_str(&format!(
-                                "{indent}<ssd:DefaultExperiment>\n{indent}  <ssd:Annotations>\n{}{indent}  </ssd:Annotations>\n{indent}</ssd:DefaultExperiment>\n",
-                                algorithm_xml(h, &inner)
-                            ));
-                            self.out.push_str(&ws);
-                        }
-                        self.experiment_seen = true;
-                    }
-                    let frame = self.frame_for(parent.as_ref(), in_ssd, &local, e)?;
-                    if frame == Frame::DefaultExperiment {
-                        self.experiment_seen = true;
-                    }
-                    if empty {
-                        self.write_empty(&frame, e, before, after, &indent);
-                    } else {
-                        self.copy(before, after);
-                        self.after_start(&frame, &indent);
-                        if let Frame::Component(_) = frame {
-                            self.comp_done.push((false, false));
-                        }
-                        self.stack.push(frame);
-                    }
-                    last = after;
+                    last = self.start_tag(e, empty, at, last)?;
                 }
-                Event::End(_) => {
-                    if let Some(d) = self.skipping {
-                        last = after;
-                        if d <= 1 {
-                            self.skipping = None;
-                            self.trim_blank_line(&mut last);
-                        } else {
-                            self.skipping = Some(d - 1);
-                        }
-                        continue;
-                    }
-                    self.copy(last, before);
-                    let top = self.stack.pop();
-                    let indent = self.indent_at(before, "  ");
-                    match &top {
-                        Some(Frame::Component(_)) => {
-                            self.stack.push(top.clone().unwrap_or(Frame::Other));
-                            let ws = self.take_trailing_ws();
-                            self.component_before(None, &indent);
-                            self.out.push_str(&ws);
-                            self.stack.pop();
-                            self.comp_done.pop();
-                        }
-                        Some(Frame::DefaultExperiment) if !self.experiment_annotated => {
-                            // a default experiment without annotations
-                            if let Some(h) = self.base_step {
-                                let ws = self.take_trailing_ws();
-                                let inner = format!("{indent}  ");
-                                self.out.push_str(&format!(
-                                    "{indent}<ssd:Annotations>\n{}{indent}</ssd:Annotations>\n",
-                                    algorithm_xml(h, &inner)
-                                ));
-                                self.out.push_str(&ws);
-                            }
-                            self.experiment_annotated = true;
-                        }
-                        Some(Frame::Root) if !self.experiment_seen => {
-                            if let Some(h) = self.base_step {
-                                let ws = self.take_trailing_ws();
-                                let inner = format!("{indent}    ");
-                                self.out.push_str(&format!(
-                                    "{indent}<ssd:DefaultExperiment>\n{indent}  <ssd:Annotations>\n{}{indent}  </ssd:Annotations>\n{indent}</ssd:DefaultExperiment>\n",
-                                    algorithm_xml(h, &inner)
-                                ));
-                                self.out.push_str(&ws);
-                            }
-                            self.experiment_seen = true;
-                        }
-                        _ => {}
-                    }
-                    self.copy(before, after);
-                    last = after;
-                }
+                Event::End(_) => last = self.end_tag(at, last),
                 _ => {
                     if self.skipping.is_some() {
-                        last = after;
+                        last = at.after;
                     }
                 }
             }
         }
         Ok(self.out)
+    }
+
+    /// A start tag (or an empty element, `empty`) at `at`, the source copied up to `last`;
+    /// returns where the copy goes on from.
+    fn start_tag(
+        &mut self,
+        e: &BytesStart,
+        empty: bool,
+        at: TagAt,
+        last: usize,
+    ) -> Result<usize, SystemError> {
+        let local = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
+        // the text up to this tag
+        self.copy(last, at.before);
+        if let Some(d) = self.skipping {
+            if !empty {
+                self.skipping = Some(d + 1);
+            }
+            return Ok(at.after);
+        }
+        let parent = self.stack.last().cloned();
+        let indent = self.indent_at(at.before, "");
+        if matches!(parent, Some(Frame::Component(_))) {
+            if let Some(last) = self.component_child(&local, empty, at, &indent) {
+                return Ok(last);
+            }
+        }
+        if matches!(parent, Some(Frame::Root))
+            && !self.experiment_seen
+            && !((at.in_ssd || at.in_ssc)
+                && matches!(
+                    local.as_str(),
+                    "System" | "DefaultExperiment" | "Enumerations" | "Units"
+                ))
+        {
+            // no default experiment in the source: add one here, before MetaData /
+            // Annotations of the root
+            self.push_default_experiment(&indent);
+        }
+        let frame = self.frame_for(parent.as_ref(), at.in_ssd, &local, e)?;
+        if frame == Frame::DefaultExperiment {
+            self.experiment_seen = true;
+        }
+        if empty {
+            self.write_empty(&frame, e, at.before, at.after, &indent);
+        } else {
+            self.copy(at.before, at.after);
+            self.after_start(&frame, &indent);
+            if let Frame::Component(_) = frame {
+                self.comp_done.push((false, false));
+            }
+            self.stack.push(frame);
+        }
+        Ok(at.after)
+    }
+
+    /// Before a child `local` of an open component: the insertions that go before it. The
+    /// component's own `<ssd:ParameterBindings>` are dropped (replaced by the merged set): then
+    /// returns where the copy goes on from.
+    fn component_child(
+        &mut self,
+        local: &str,
+        empty: bool,
+        at: TagAt,
+        indent: &str,
+    ) -> Option<usize> {
+        let ws = self.take_trailing_ws();
+        self.component_before(at.in_ssd.then_some(local), indent);
+        self.out.push_str(&ws);
+        if !(at.in_ssd && local == "ParameterBindings") {
+            return None;
+        }
+        let mut last = at.after;
+        if empty {
+            self.trim_blank_line(&mut last);
+        } else {
+            self.skipping = Some(1);
+        }
+        Some(last)
+    }
+
+    /// An end tag at `at`, the source copied up to `last`; returns where the copy goes on from.
+    fn end_tag(&mut self, at: TagAt, last: usize) -> usize {
+        if let Some(d) = self.skipping {
+            let mut last = at.after;
+            if d <= 1 {
+                self.skipping = None;
+                self.trim_blank_line(&mut last);
+            } else {
+                self.skipping = Some(d - 1);
+            }
+            return last;
+        }
+        self.copy(last, at.before);
+        let top = self.stack.pop();
+        let indent = self.indent_at(at.before, "  ");
+        match &top {
+            Some(Frame::Component(_)) => {
+                self.stack.push(top.clone().unwrap_or(Frame::Other));
+                let ws = self.take_trailing_ws();
+                self.component_before(None, &indent);
+                self.out.push_str(&ws);
+                self.stack.pop();
+                self.comp_done.pop();
+            }
+            Some(Frame::DefaultExperiment) if !self.experiment_annotated => {
+                // a default experiment without annotations
+                self.push_experiment_annotations(&indent);
+            }
+            Some(Frame::Root) if !self.experiment_seen => self.push_default_experiment(&indent),
+            _ => {}
+        }
+        self.copy(at.before, at.after);
+        at.after
+    }
+
+    /// Insert a `<ssd:DefaultExperiment>` carrying the OSP algorithm annotation (when there is a
+    /// base step) on its own line at `indent`; the experiment counts as seen.
+    fn push_default_experiment(&mut self, indent: &str) {
+        if let Some(h) = self.base_step {
+            let inner = format!("{indent}    ");
+            let ws = self.take_trailing_ws();
+            self.out.push_str(&format!(
+                "{indent}<ssd:DefaultExperiment>\n{indent}  <ssd:Annotations>\n{}{indent}  </ssd:Annotations>\n{indent}</ssd:DefaultExperiment>\n",
+                algorithm_xml(h, &inner)
+            ));
+            self.out.push_str(&ws);
+        }
+        self.experiment_seen = true;
+    }
+
+    /// Insert `<ssd:Annotations>` with the OSP algorithm (when there is a base step) into a
+    /// default experiment that has none, on its own line at `indent`.
+    fn push_experiment_annotations(&mut self, indent: &str) {
+        if let Some(h) = self.base_step {
+            let ws = self.take_trailing_ws();
+            let inner = format!("{indent}  ");
+            self.out.push_str(&format!(
+                "{indent}<ssd:Annotations>\n{}{indent}</ssd:Annotations>\n",
+                algorithm_xml(h, &inner)
+            ));
+            self.out.push_str(&ws);
+        }
+        self.experiment_annotated = true;
     }
 
     /// After dropping an element: also drop the rest of its line when only whitespace is left,
