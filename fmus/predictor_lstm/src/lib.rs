@@ -21,7 +21,7 @@
 pub mod net;
 pub mod restore;
 
-pub use net::{LstmNet, WeightsError};
+pub use net::{FastNet, LstmNet, WeightsError};
 
 use fmi2_export::{InstantiateContext, ModelError};
 use predictor_common::weights::{self, SetChain, WeightsFile};
@@ -41,6 +41,10 @@ pub struct Lstm {
     pub net: Arc<LstmNet>,
     /// The weight sets shipped, with the chain each was fitted for (clean first).
     pub sets: Vec<(SetChain, Arc<LstmNet>)>,
+    /// `net` with its weights packed for the fast pass: built at the first prediction after
+    /// `net` changes (and after a state restore), not per prediction.
+    #[serde(skip)]
+    fast: Option<FastNet>,
 }
 
 impl Lstm {
@@ -51,7 +55,21 @@ impl Lstm {
         Ok(Lstm {
             sets: vec![(chain, net.clone())],
             net,
+            fast: None,
         })
+    }
+
+    /// [`Lstm::net`] packed for the fast pass, packing it if `net` changed since.
+    fn fast_net(&mut self) -> &FastNet {
+        if !self
+            .fast
+            .as_ref()
+            .is_some_and(|f| Arc::ptr_eq(f.net(), &self.net))
+        {
+            self.fast = Some(FastNet::new(self.net.clone()));
+        }
+        self.fast
+            .get_or_insert_with(|| FastNet::new(self.net.clone()))
     }
 }
 
@@ -110,7 +128,7 @@ impl Predictor for Lstm {
     }
 
     fn predict(&mut self, window: &[[f64; 2]], horizon_s: f64) -> Result<[f64; 2], ModelError> {
-        let traj = self.net.predict_trajectory(window);
+        let traj = self.fast_net().predict_trajectory(window);
         let m = self.net.horizon_steps;
         let cur = window.last().copied().unwrap_or([0.0; 2]);
         let (Some(h), Some(p)) = (traj.get(..m), traj.get(m..)) else {

@@ -20,6 +20,9 @@
 //! f64); the FMU runs the f32 SIMD pass of `net/packed.rs` where the layout allows it.
 
 mod packed;
+mod simd_math;
+
+pub use packed::FastNet;
 
 use packed::Packed;
 use predictor_common::lstm_cell::{dense, LstmLayer};
@@ -165,9 +168,9 @@ impl LstmNet {
     /// The fast path, in f32 as PyTorch and candle compute it: [`Packed`] lays the recurrent
     /// weights out in blocks of 32 gate rows so that each block's 32 accumulators stay in
     /// SIMD registers across the 64 products of a step, and the gate nonlinearities run four
-    /// lanes at a time ([`wide::f32x4`], whose `exp` is a branch-free polynomial). The f64
-    /// [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
-    /// `fast_forward_agrees_with_the_f64_reference`).
+    /// lanes at a time ([`wide::f32x4`], branch-free polynomials). This packs the weights on
+    /// every call; [`FastNet`] packs them once (the FMU's path). The f64 [`LstmNet::step`] /
+    /// [`LstmNet::head`] remain the reference (test `fast_forward_agrees_with_the_f64_reference`).
     pub fn forward_normalised(&self, x: &[[f64; 2]]) -> Vec<f64> {
         match Packed::new(self) {
             Some(p) => p.forward(self, x),
@@ -189,17 +192,26 @@ impl LstmNet {
     /// Predicted trajectory in SI units from the newest `window` samples of `samples`
     /// (oldest first): heave at t+dt…t+m·dt [m] then pitch [rad].
     pub fn predict_trajectory(&self, samples: &[[f64; 2]]) -> Vec<f64> {
+        let mut y = self.forward_normalised(&self.normalised_window(samples));
+        self.outputs_to_si(&mut y);
+        y
+    }
+
+    /// The newest `window` samples of `samples` (SI, oldest first), divided by `scale`.
+    pub(crate) fn normalised_window(&self, samples: &[[f64; 2]]) -> Vec<[f64; 2]> {
         let start = samples.len().saturating_sub(self.window);
-        let x: Vec<[f64; 2]> = samples[start..]
+        samples[start..]
             .iter()
             .map(|s| [s[0] / self.scale[0], s[1] / self.scale[1]])
-            .collect();
-        let mut y = self.forward_normalised(&x);
+            .collect()
+    }
+
+    /// Normalised outputs (m heave points, then pitch) to SI units, in place.
+    pub(crate) fn outputs_to_si(&self, y: &mut [f64]) {
         let m = self.horizon_steps;
         for (k, v) in y.iter_mut().enumerate() {
             *v *= if k < m { self.scale[0] } else { self.scale[1] };
         }
-        y
     }
 }
 

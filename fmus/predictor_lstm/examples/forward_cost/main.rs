@@ -1,6 +1,7 @@
 //! Time of one windowed-LSTM prediction (batch 1, one thread) with the shipped weights, against
-//! PyTorch in the same run: the FMU's f32 pass ([`LstmNet::forward_normalised`]), the f64
-//! reference ([`LstmNet::forward_reference`]) and PyTorch (`scripts/bench_torch.py --serve`:
+//! PyTorch in the same run: the FMU's f32 pass ([`FastNet::forward_normalised`], weights packed
+//! once), the same pass packing per call ([`LstmNet::forward_normalised`]), the f64 reference
+//! ([`LstmNet::forward_reference`]) and PyTorch (`scripts/bench_torch.py --serve`:
 //! the same file's weights, the same window, 1 thread, batch 1, `torch.inference_mode`), each
 //! round timing `reps` predictions of each in turn (after one uncounted round); best and median of the rounds, the ratio to
 //! PyTorch and the load average before and after.
@@ -10,7 +11,7 @@
 //! own figures only.
 mod torch;
 
-use predictor_lstm::LstmNet;
+use predictor_lstm::{FastNet, LstmNet};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use torch::Torch;
@@ -60,6 +61,7 @@ fn run() -> Result<(), String> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let file = dir.join("resources/lstm.safetensors");
     let net = LstmNet::from_file(&file).map_err(|e| e.to_string())?;
+    let fast = FastNet::new(net.clone().into());
     let x = window(&net);
     let script: PathBuf = dir.join("../../scripts/bench_torch.py");
     let mut torch = match Torch::start(&o.python, &script, &file) {
@@ -74,21 +76,23 @@ fn run() -> Result<(), String> {
         println!(
             "{} agrees: {}",
             t.version,
-            agreement(&net.forward_normalised(&x), &theirs)
+            agreement(&fast.forward_normalised(&x), &theirs)
         );
     }
     let load0 = load_average();
-    let (mut ours, mut reference, mut theirs) = (vec![], vec![], vec![]);
+    let (mut ours, mut per_call, mut reference, mut theirs) = (vec![], vec![], vec![], vec![]);
     let mut sink = 0.0;
     // Round 0 warms caches, allocators and PyTorch's dispatch up; it is not counted.
     for round in 0..=o.rounds {
-        let a = timed(o.reps, || sink += net.forward_normalised(&x)[0]);
-        let b = timed(o.reps, || sink += net.forward_reference(&x)[0]);
-        let c = torch.as_mut().map(|t| t.time(o.reps)).transpose()?;
+        let a = timed(o.reps, || sink += fast.forward_normalised(&x)[0]);
+        let b = timed(o.reps, || sink += net.forward_normalised(&x)[0]);
+        let c = timed(o.reps, || sink += net.forward_reference(&x)[0]);
+        let d = torch.as_mut().map(|t| t.time(o.reps)).transpose()?;
         if round > 0 {
             ours.push(a);
-            reference.push(b);
-            theirs.extend(c);
+            per_call.push(b);
+            reference.push(c);
+            theirs.extend(d);
         }
     }
     std::hint::black_box(sink);
@@ -98,7 +102,8 @@ fn run() -> Result<(), String> {
     );
     println!("load average before {load0}, after {}", load_average());
     println!("| pass | best µs | median µs |\n|---|---:|---:|");
-    row("this FMU, f32 pass", &ours);
+    row("this FMU: f32 pass, weights packed at load", &ours);
+    row("f32 pass packing per call", &per_call);
     row("f64 reference pass", &reference);
     if let Some(t) = &torch {
         row(&t.version, &theirs);

@@ -2,22 +2,61 @@
 //!
 //! [`Packed`] lays the recurrent weights out in blocks of 32 gate rows so that each block's 32
 //! accumulators stay in SIMD registers across the products of a step; the cell update is
-//! [`predictor_common::lstm_cell`]'s, four lanes at a time ([`wide::f32x4`]) with a clamped
-//! logistic and a polynomial tanh of its own (`f32x4::exp` is a branch-free polynomial). The
-//! f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
+//! [`predictor_common::lstm_cell`]'s, four lanes at a time ([`wide::f32x4`]) with the
+//! nonlinearities of `simd_math.rs`. [`FastNet`] holds a network with its packed weights, built
+//! once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
 //! `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
 
+use super::simd_math::{sigmoid, tanh};
 use super::LstmNet;
 use predictor_common::lstm_cell::{next_c_with, next_h_with, Gate};
-use wide::{f32x4, CmpLt};
+use std::sync::Arc;
+use wide::f32x4;
 
 /// Gate rows per register block of the recurrent product (8 × f32x4).
 const BLOCK: usize = 32;
 
+/// A network with its recurrent weights packed for the fast pass once, for a caller that runs
+/// many predictions (the FMU); shared like the network (`Arc`), cheap to clone.
+#[derive(Debug, Clone)]
+pub struct FastNet {
+    net: Arc<LstmNet>,
+    /// `None` when the sizes do not fit the blocks (then the f64 reference runs).
+    packed: Option<Arc<Packed>>,
+}
+
+impl FastNet {
+    /// Pack `net`'s weights.
+    pub fn new(net: Arc<LstmNet>) -> FastNet {
+        let packed = Packed::new(&net).map(Arc::new);
+        FastNet { net, packed }
+    }
+
+    /// The network.
+    pub fn net(&self) -> &Arc<LstmNet> {
+        &self.net
+    }
+
+    /// [`LstmNet::forward_normalised`] without the packing.
+    pub fn forward_normalised(&self, x: &[[f64; 2]]) -> Vec<f64> {
+        match &self.packed {
+            Some(p) => p.forward(&self.net, x),
+            None => self.net.forward_reference(x),
+        }
+    }
+
+    /// [`LstmNet::predict_trajectory`] without the packing.
+    pub fn predict_trajectory(&self, samples: &[[f64; 2]]) -> Vec<f64> {
+        let mut y = self.forward_normalised(&self.net.normalised_window(samples));
+        self.net.outputs_to_si(&mut y);
+        y
+    }
+}
+
 /// The weights of [`LstmNet`] in the layout of the fast forward pass: `w_hh` as
 /// `[4H / 32][H][32]` (block-major, then the hidden unit, then 32 gate rows), the input weights
-/// split by input, the two LSTM biases summed. Built per forward call (64 K values for H = 64,
-/// a few µs against the pass's 250 recurrent steps).
+/// split by input, the two LSTM biases summed (64 K values for H = 64).
+#[derive(Debug)]
 pub(crate) struct Packed {
     n: usize,
     whh: Vec<f32>,
@@ -114,34 +153,6 @@ fn lanes(v: &[f32]) -> f32x4 {
     let mut a = [0.0f32; 4];
     a.copy_from_slice(v);
     f32x4::from(a)
-}
-
-/// Logistic function; the argument is clamped to ±40 (beyond, the f32 result is 0 or 1
-/// already), inside the range of `f32x4::exp`.
-#[inline(always)]
-fn sigmoid(v: f32x4) -> f32x4 {
-    let v = v.max(f32x4::splat(-40.0)).min(f32x4::splat(40.0));
-    f32x4::ONE / (f32x4::ONE + (-v).exp())
-}
-
-/// tanh with a small relative error everywhere: for |v| < 0.625 the odd polynomial
-/// v + v·s·P(s), s = v², of the Cephes `tanhf` (relative error about 1e-7), beyond it
-/// 2·σ(2v) − 1. The polynomial matters near 0, where 2·σ(2v) − 1 cancels to an absolute error
-/// of a few ulps of 1: a network run in its near-linear range (the fitted weight sets) would
-/// see that as a large relative error of every hidden state.
-#[inline(always)]
-fn tanh(v: f32x4) -> f32x4 {
-    let two = f32x4::splat(2.0);
-    let large = two * sigmoid(two * v) - f32x4::ONE;
-    let s = v * v;
-    let p = (((f32x4::splat(-5.704_988_7e-3) * s + f32x4::splat(2.063_909e-2)) * s
-        - f32x4::splat(5.373_971_6e-2))
-        * s
-        + f32x4::splat(1.333_144_2e-1))
-        * s
-        - f32x4::splat(3.333_328e-1);
-    let small = p * s * v + v;
-    v.abs().cmp_lt(f32x4::splat(0.625)).blend(small, large)
 }
 
 /// Dense layer in f32, eight accumulators per row (vectorised by the compiler):
