@@ -61,11 +61,8 @@ impl Lstm {
 
     /// [`Lstm::net`] packed for the fast pass, packing it if `net` changed since.
     fn fast_net(&mut self) -> &FastNet {
-        if !self
-            .fast
-            .as_ref()
-            .is_some_and(|f| Arc::ptr_eq(f.net(), &self.net))
-        {
+        let current = self.fast.as_ref().map(|f| f.net());
+        if !current.is_some_and(|n| Arc::ptr_eq(n, &self.net)) {
             self.fast = Some(FastNet::new(self.net.clone()));
         }
         self.fast
