@@ -19,8 +19,8 @@
 //! The reference pass is [`predictor_common::lstm_cell`] in f64 (dot products accumulate in
 //! f64); the FMU runs the f32 SIMD pass of `net/packed.rs` where the layout allows it.
 
+mod cell_simd;
 mod packed;
-mod simd_math;
 
 pub use packed::FastNet;
 

@@ -2,14 +2,13 @@
 //!
 //! [`Packed`] lays the recurrent weights out in blocks of 32 gate rows so that each block's 32
 //! accumulators stay in SIMD registers across the products of a step; the cell update is
-//! [`predictor_common::lstm_cell`]'s, four lanes at a time ([`wide::f32x4`]) with the
-//! nonlinearities of `simd_math.rs`. [`FastNet`] holds a network with its packed weights, built
+//! `cell_simd.rs`, four cells at a time ([`wide::f32x4`]). [`FastNet`] holds a network with its packed weights, built
 //! once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
 //! `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
 
-use super::simd_math::{sigmoid, tanh};
+use super::cell_simd::cell_step;
 use super::LstmNet;
-use predictor_common::lstm_cell::{next_c_with, next_h_with, Gate};
+use predictor_common::lstm_cell::Gate;
 use std::sync::Arc;
 use wide::f32x4;
 
@@ -126,16 +125,15 @@ impl Packed {
                     let r = q.first_row(n) + j;
                     lanes(&gates[r..r + 4])
                 };
-                let cn = next_c_with(
+                let (cn, hn) = cell_step(
                     z(Gate::I),
                     z(Gate::F),
                     z(Gate::G),
+                    z(Gate::O),
                     lanes(&c[j..j + 4]),
-                    sigmoid,
-                    tanh,
                 );
                 c[j..j + 4].copy_from_slice(&cn.to_array());
-                h[j..j + 4].copy_from_slice(&next_h_with(z(Gate::O), cn, sigmoid, tanh).to_array());
+                h[j..j + 4].copy_from_slice(&hn.to_array());
             }
         }
         let a1 = dense32(&net.fc1_w, &net.fc1_b, &h, true);
