@@ -2,13 +2,12 @@
 //!
 //! [`Packed`] lays the recurrent weights out in blocks of 32 gate rows so that each block's 32
 //! accumulators stay in SIMD registers across the products of a step; the cell update is
-//! `cell_simd.rs`, four cells at a time ([`wide::f32x4`]). [`FastNet`] holds a network with its packed weights, built
-//! once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
+//! `cell_simd.rs`, four cells at a time ([`wide::f32x4`]). [`FastNet`] holds a network with
+//! its packed weights, built once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
 //! `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
 
 use super::cell_simd::cell_step;
 use super::LstmNet;
-use predictor_common::lstm_cell::Gate;
 use std::sync::Arc;
 use wide::f32x4;
 
@@ -52,89 +51,64 @@ impl FastNet {
     }
 }
 
-/// The weights of [`LstmNet`] in the layout of the fast forward pass: `w_hh` as
-/// `[4H / 32][H][32]` (block-major, then the hidden unit, then 32 gate rows), the input weights
-/// split by input, the two LSTM biases summed (64 K values for H = 64).
+/// Eight vectors: one block's 32 gate rows.
+type Rows = [f32x4; BLOCK / 4];
+
+/// The weights of [`LstmNet`] in the layout of the fast forward pass, as aligned vectors:
+/// `w_hh` as `[4H / 32][H]` blocks of 32 gate rows (block-major, then the hidden unit), and per
+/// block the summed LSTM biases and the two input columns (64 K values for H = 64).
 #[derive(Debug)]
 pub(crate) struct Packed {
     n: usize,
-    whh: Vec<f32>,
-    wi0: Vec<f32>,
-    wi1: Vec<f32>,
-    bias: Vec<f32>,
+    whh: Vec<Rows>,
+    /// Per block: b_ih + b_hh, then `w_ih`'s columns for heave and for pitch.
+    init: Vec<[Rows; 3]>,
 }
 
 impl Packed {
-    /// `None` when 4H is not a multiple of the block (then the reference path runs).
+    /// `None` when 4H is not a multiple of the block or a tensor has the wrong length (then
+    /// the reference path runs).
     pub(crate) fn new(net: &LstmNet) -> Option<Packed> {
         let n = net.hidden;
         let g4 = 4 * n;
         if n == 0 || g4 % BLOCK != 0 || n % 4 != 0 {
             return None;
         }
-        if net.w_hh.len() != g4 * n || net.w_ih.len() != 2 * g4 {
+        if net.w_hh.len() != g4 * n
+            || net.w_ih.len() != 2 * g4
+            || net.b_ih.len() != g4
+            || net.b_hh.len() != g4
+        {
             return None;
         }
-        let mut whh = vec![0.0f32; g4 * n];
-        for b in 0..g4 / BLOCK {
-            for j in 0..n {
-                for k in 0..BLOCK {
-                    whh[(b * n + j) * BLOCK + k] = net.w_hh[(b * BLOCK + k) * n + j];
-                }
-            }
-        }
-        Some(Packed {
-            n,
-            whh,
-            wi0: (0..g4).map(|r| net.w_ih[2 * r]).collect(),
-            wi1: (0..g4).map(|r| net.w_ih[2 * r + 1]).collect(),
-            bias: net.b_ih.iter().zip(&net.b_hh).map(|(a, b)| a + b).collect(),
-        })
+        // The 32 values v(r) of one block's rows r = 32·b … 32·b + 31.
+        let rows = |b: usize, v: &dyn Fn(usize) -> f32| -> Rows {
+            std::array::from_fn(|k| f32x4::from(std::array::from_fn(|l| v(b * BLOCK + 4 * k + l))))
+        };
+        let blocks = g4 / BLOCK;
+        let whh = (0..blocks)
+            .flat_map(|b| (0..n).map(move |j| (b, j)))
+            .map(|(b, j)| rows(b, &|r| net.w_hh[r * n + j]))
+            .collect();
+        let init = (0..blocks)
+            .map(|b| {
+                [
+                    rows(b, &|r| net.b_ih[r] + net.b_hh[r]),
+                    rows(b, &|r| net.w_ih[2 * r]),
+                    rows(b, &|r| net.w_ih[2 * r + 1]),
+                ]
+            })
+            .collect();
+        Some(Packed { n, whh, init })
     }
 
     pub(crate) fn forward(&self, net: &LstmNet, x: &[[f64; 2]]) -> Vec<f64> {
-        let n = self.n;
-        let g4 = 4 * n;
-        let mut h = vec![0.0f32; n];
-        let mut c = vec![0.0f32; n];
-        let mut gates = vec![0.0f32; g4];
+        let mut h = vec![0.0f32; self.n];
+        let mut c = vec![f32x4::ZERO; self.n / 4];
+        let mut gates = vec![f32x4::ZERO; self.n];
         for s in x {
-            let (x0, x1) = (s[0] as f32, s[1] as f32);
-            for (b, out) in gates.chunks_exact_mut(BLOCK).enumerate() {
-                let r0 = b * BLOCK;
-                let mut acc = [f32x4::ZERO; BLOCK / 4];
-                for (k, a) in acc.iter_mut().enumerate() {
-                    let r = r0 + 4 * k;
-                    *a = lanes(&self.bias[r..r + 4])
-                        + lanes(&self.wi0[r..r + 4]) * f32x4::splat(x0)
-                        + lanes(&self.wi1[r..r + 4]) * f32x4::splat(x1);
-                }
-                let w = &self.whh[b * n * BLOCK..(b + 1) * n * BLOCK];
-                for (col, &hj) in w.chunks_exact(BLOCK).zip(&h) {
-                    let hv = f32x4::splat(hj);
-                    for (k, a) in acc.iter_mut().enumerate() {
-                        *a += lanes(&col[4 * k..4 * k + 4]) * hv;
-                    }
-                }
-                for (k, a) in acc.iter().enumerate() {
-                    out[4 * k..4 * k + 4].copy_from_slice(&a.to_array());
-                }
-            }
-            for j in (0..n).step_by(4) {
-                let z = |q: Gate| {
-                    let r = q.first_row(n) + j;
-                    lanes(&gates[r..r + 4])
-                };
-                let (cn, hn) = cell_step(
-                    z(Gate::I),
-                    z(Gate::F),
-                    z(Gate::G),
-                    z(Gate::O),
-                    lanes(&c[j..j + 4]),
-                );
-                c[j..j + 4].copy_from_slice(&cn.to_array());
-                h[j..j + 4].copy_from_slice(&hn.to_array());
-            }
+            self.gates(*s, &h, &mut gates);
+            cells(&gates, &mut c, &mut h);
         }
         let a1 = dense32(&net.fc1_w, &net.fc1_b, &h, true);
         let a2 = dense32(&net.fc2_w, &net.fc2_b, &a1, true);
@@ -143,14 +117,40 @@ impl Packed {
             .map(f64::from)
             .collect()
     }
+
+    /// The 4H gate pre-activations (b_ih + b_hh + W_ih·x) + W_hh·h as 4H/4 vectors, one block
+    /// of 32 rows at a time, its accumulators in registers; two hidden units per iteration,
+    /// added in order (the sum is that of one unit per iteration).
+    fn gates(&self, x: [f64; 2], h: &[f32], out: &mut [f32x4]) {
+        let (x0, x1) = (f32x4::splat(x[0] as f32), f32x4::splat(x[1] as f32));
+        let blocks = self.init.iter().zip(self.whh.chunks_exact(self.n));
+        for (([bias, w0, w1], cols), out) in blocks.zip(out.chunks_exact_mut(BLOCK / 4)) {
+            let mut acc: Rows = std::array::from_fn(|k| bias[k] + w0[k] * x0 + w1[k] * x1);
+            for (pair, hp) in cols.chunks_exact(2).zip(h.chunks_exact(2)) {
+                let (ha, hb) = (f32x4::splat(hp[0]), f32x4::splat(hp[1]));
+                for (k, a) in acc.iter_mut().enumerate() {
+                    *a += pair[0][k] * ha;
+                    *a += pair[1][k] * hb;
+                }
+            }
+            out.copy_from_slice(&acc);
+        }
+    }
 }
 
-/// Four consecutive values as one vector (`v.len() == 4`).
-#[inline(always)]
-fn lanes(v: &[f32]) -> f32x4 {
-    let mut a = [0.0f32; 4];
-    a.copy_from_slice(v);
-    f32x4::from(a)
+/// The cell update of all H cells from the gate pre-activations (four blocks of H/4 vectors,
+/// in the order i, f, g, o): `c` (H/4 vectors) and `h` (H values) in place.
+fn cells(gates: &[f32x4], c: &mut [f32x4], h: &mut [f32]) {
+    let mut q = gates.chunks_exact(c.len().max(1));
+    let (Some(zi), Some(zf), Some(zg), Some(zo)) = (q.next(), q.next(), q.next(), q.next()) else {
+        return;
+    };
+    let state = c.iter_mut().zip(h.chunks_exact_mut(4));
+    for ((c, h), ((i, f), (g, o))) in state.zip(zi.iter().zip(zf).zip(zg.iter().zip(zo))) {
+        let (cn, hn) = cell_step(*i, *f, *g, *o, *c);
+        *c = cn;
+        h.copy_from_slice(&hn.to_array());
+    }
 }
 
 /// Dense layer in f32, eight accumulators per row (vectorised by the compiler):
