@@ -153,23 +153,24 @@ fn cells(gates: &[f32x4], c: &mut [f32x4], h: &mut [f32]) {
     }
 }
 
-/// Dense layer in f32, eight accumulators per row (vectorised by the compiler):
+/// Dense layer in f32, eight accumulators per row (two vectors, x converted once):
 /// `y = W·x + b`, optionally ReLU.
 fn dense32(w: &[f32], b: &[f32], x: &[f32], relu: bool) -> Vec<f32> {
+    let xc = x.chunks_exact(8);
+    let xr = xc.remainder();
+    let xv: Vec<[f32x4; 2]> = xc.map(|x8| [quad(&x8[..4]), quad(&x8[4..])]).collect();
     b.iter()
         .zip(w.chunks_exact(x.len().max(1)))
         .map(|(bv, row)| {
-            let mut lanes = [0.0f32; 8];
-            let (wc, xc) = (row.chunks_exact(8), x.chunks_exact(8));
-            let (wr, xr) = (wc.remainder(), xc.remainder());
-            for (w8, x8) in wc.zip(xc) {
-                for k in 0..8 {
-                    lanes[k] += w8[k] * x8[k];
-                }
+            let wc = row.chunks_exact(8);
+            let wr = wc.remainder();
+            let (mut lo, mut hi) = (f32x4::ZERO, f32x4::ZERO);
+            for (w8, [x_lo, x_hi]) in wc.zip(&xv) {
+                lo += quad(&w8[..4]) * *x_lo;
+                hi += quad(&w8[4..]) * *x_hi;
             }
-            let mut acc = *bv
-                + (((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
-                    + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7])));
+            let [s0, s1, s2, s3] = (lo + hi).to_array();
+            let mut acc = *bv + ((s0 + s1) + (s2 + s3));
             for (a, v) in wr.iter().zip(xr) {
                 acc += a * v;
             }
@@ -180,4 +181,10 @@ fn dense32(w: &[f32], b: &[f32], x: &[f32], relu: bool) -> Vec<f32> {
             }
         })
         .collect()
+}
+
+/// Four consecutive values as one vector (`v.len() == 4`, else zeros).
+#[inline(always)]
+fn quad(v: &[f32]) -> f32x4 {
+    <[f32; 4]>::try_from(v).map_or(f32x4::ZERO, f32x4::from)
 }
