@@ -126,6 +126,8 @@ def main():
     if a.serve:
         serve(a.serve)
         return
+    if torch is None:
+        sys.exit(f"bench_torch.py: torch not importable: {TORCH_ERROR}")
     torch.manual_seed(0)
     rows = []
 
