@@ -1,10 +1,10 @@
 //! Time of one windowed-LSTM prediction (batch 1, one thread) with the shipped weights, against
 //! PyTorch in the same run: the FMU's f32 pass ([`FastNet::forward_normalised`], weights packed
 //! once), the same pass packing per call ([`LstmNet::forward_normalised`]), the f64 reference
-//! ([`LstmNet::forward_reference`]) and PyTorch (`scripts/bench_torch.py --serve`:
-//! the same file's weights, the same window, 1 thread, batch 1, `torch.inference_mode`), each
-//! round timing `reps` predictions of each in turn (after one uncounted round); best and median of the rounds, the ratio to
-//! PyTorch and the load average before and after.
+//! ([`LstmNet::forward_reference`]) and PyTorch (`scripts/bench_torch.py --serve`: the same
+//! file's weights, the same window, 1 thread, batch 1, `torch.inference_mode`). Each round
+//! times `reps` predictions of each in turn (after one uncounted round); printed: best and
+//! median of the rounds, the ratio to PyTorch and the load average before and after.
 //!
 //! `cargo run -p predictor_lstm --release --example forward_cost -- [--rounds N] [--reps R]
 //! [--python PATH]` (default `python3`). Without an importable torch it says so and prints its
@@ -97,7 +97,8 @@ fn run() -> Result<(), String> {
     }
     std::hint::black_box(sink);
     println!(
-        "windowed LSTM H {} window {} FC {}, batch 1, 1 thread: {} rounds of {} predictions each, interleaved",
+        "windowed LSTM H {} window {} FC {}, batch 1, 1 thread: {} rounds of {} predictions \
+         each, interleaved",
         net.hidden, net.window, net.fc, o.rounds, o.reps
     );
     println!("load average before {load0}, after {}", load_average());

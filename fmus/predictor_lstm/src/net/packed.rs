@@ -3,8 +3,8 @@
 //! [`Packed`] lays the recurrent weights out in blocks of 32 gate rows so that each block's 32
 //! accumulators stay in SIMD registers across the products of a step; the cell update is
 //! `cell_simd.rs`, four cells at a time ([`wide::f32x4`]). [`FastNet`] holds a network with
-//! its packed weights, built once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the reference (test
-//! `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
+//! its packed weights, built once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the
+//! reference (test `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
 
 use super::cell_simd::cell_step;
 use super::LstmNet;
