@@ -22,6 +22,7 @@
 //! millisecond rates, and an arbitrary `h = 1e300` would only measure patience.
 #![no_main]
 
+use predictor_common::weights::TrainedNet as _;
 use fmi2_export::abi;
 use fmi2_conformance::{Ctx, Harness};
 use fmi2_export::types::*;

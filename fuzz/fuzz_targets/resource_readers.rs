@@ -12,6 +12,7 @@
 //! `dt_s` and give a finite trajectory.
 #![no_main]
 
+use predictor_common::weights::TrainedNet as _;
 use seakeeping::rao::RaoTable;
 use barge_motion::replay::ReplaySeries;
 use libfuzzer_sys::fuzz_target;

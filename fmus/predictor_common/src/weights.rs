@@ -398,6 +398,78 @@ pub fn selected<N>(
         .ok_or_else(|| fmi2_export::ModelError::Fatal(format!("{model}: weight set {i} missing")))
 }
 
+/// A network stored in weight files of one `format`: what the set loading, the chain selection
+/// and the training checks below need of it.
+pub trait TrainedNet: Sized {
+    /// The `format` tag its files carry.
+    const FORMAT: &'static str;
+    /// What it is called in messages.
+    const WHAT: &'static str;
+    /// The network from a parsed file of [`Self::FORMAT`].
+    fn from_weights(w: &WeightsFile) -> Result<Self, WeightsError>;
+    /// Sample period it was trained at [s].
+    fn trained_dt_s(&self) -> f64;
+    /// Samples of the trajectory it predicts.
+    fn trajectory_steps(&self) -> usize;
+
+    /// Parse and validate; `file` names the source in messages.
+    fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
+        Self::from_weights(&WeightsFile::parse(bytes, file, Self::FORMAT)?)
+    }
+
+    /// Read and validate a weights file.
+    fn from_file(path: &Path) -> Result<Self, WeightsError> {
+        let bytes = read(path)?;
+        Self::from_bytes(&bytes, &path.display().to_string())
+    }
+}
+
+/// One weight set of `N` and the chain its metadata declares.
+pub fn read_set<N: TrainedNet>(path: &Path) -> Result<(SetChain, N), fmi2_export::ModelError> {
+    let err = |e: WeightsError| fmi2_export::ModelError::Error(e.to_string());
+    let bytes = read(path).map_err(err)?;
+    let w = WeightsFile::parse(&bytes, &path.display().to_string(), N::FORMAT).map_err(err)?;
+    Ok((w.chain().map_err(err)?, N::from_weights(&w).map_err(err)?))
+}
+
+/// Every set `model` ships in its resource directory: `<stem>.safetensors` (required; clean
+/// input) first, then the optional ones of [`optional_sets`]; with the first, the network in
+/// use until the FMU is configured.
+pub fn load_sets<N: TrainedNet>(
+    ctx: &fmi2_export::InstantiateContext,
+    model: &str,
+    stem: &str,
+) -> Result<WeightSets<N>, fmi2_export::ModelError> {
+    let file = set_file(stem, SET_TAGS[0]);
+    let dir = resource_dir(ctx, model, &file)?;
+    let (chain, net) = read_set::<N>(&dir.join(&file))?;
+    let net = std::sync::Arc::new(net);
+    let mut sets = vec![(chain, net.clone())];
+    sets.extend(optional_sets(dir, stem, read_set::<N>)?);
+    Ok((net, sets))
+}
+
+/// A network predictor's default network and all its sets with their chains.
+pub type WeightSets<N> = (std::sync::Arc<N>, Vec<(SetChain, std::sync::Arc<N>)>);
+
+/// The set of `sets` for the declared chain, refused unless it was trained at the configured
+/// sample period for at least the configured horizon.
+pub fn configured<N: TrainedNet, X>(
+    model: &str,
+    sets: &[(SetChain, std::sync::Arc<N>)],
+    cfg: &crate::Config<X>,
+) -> Result<std::sync::Arc<N>, fmi2_export::ModelError> {
+    let net = selected(model, sets, &cfg.chain)?;
+    check_trained_for(
+        N::WHAT,
+        net.trained_dt_s(),
+        net.trajectory_steps(),
+        cfg.sample_period_s,
+        cfg.horizon_s,
+    )?;
+    Ok(net)
+}
+
 /// A network (`what`, for messages) trained at `dt_s` with a trajectory of `steps` samples
 /// serves only that sample period, and horizons up to `steps · dt_s`.
 pub fn check_trained_for(

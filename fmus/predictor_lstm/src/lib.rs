@@ -22,9 +22,10 @@ pub mod net;
 pub mod restore;
 
 pub use net::{FastNet, LstmNet, WeightsError};
+pub use predictor_common::weights::TrainedNet;
 
 use fmi2_export::{InstantiateContext, ModelError};
-use predictor_common::weights::{self, SetChain, WeightsFile};
+use predictor_common::weights::{self, SetChain, WeightSets};
 use predictor_common::{Config, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -52,11 +53,16 @@ impl Lstm {
     pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
         let (chain, net) = read_set(path)?;
         let net = Arc::new(net);
-        Ok(Lstm {
-            sets: vec![(chain, net.clone())],
+        Ok(Self::with_sets((net.clone(), vec![(chain, net)])))
+    }
+
+    /// A predictor with `net` in use until configured.
+    fn with_sets((net, sets): WeightSets<LstmNet>) -> Self {
+        Lstm {
             net,
+            sets,
             fast: None,
-        })
+        }
     }
 
     /// [`Lstm::net`] packed for the fast pass, packing it if `net` changed since.
@@ -72,14 +78,7 @@ impl Lstm {
 
 /// Read one weight set and the chain its metadata declares.
 pub fn read_set(path: &std::path::Path) -> Result<(SetChain, LstmNet), ModelError> {
-    let err = |e: WeightsError| ModelError::Error(e.to_string());
-    let bytes = predictor_common::weights::read(path).map_err(err)?;
-    let file = path.display().to_string();
-    let net = LstmNet::from_bytes(&bytes, &file).map_err(err)?;
-    let chain = WeightsFile::parse(&bytes, &file, net::FORMAT)
-        .and_then(|w| w.chain())
-        .map_err(err)?;
-    Ok((chain, net))
+    weights::read_set(path)
 }
 
 /// The trajectory interpolation shared by the trajectory predictors.
@@ -92,24 +91,14 @@ impl Predictor for Lstm {
     type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
-        let dir = weights::resource_dir(ctx, Self::MODEL_IDENTIFIER, WEIGHTS_FILE)?;
-        let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
-        p.sets
-            .extend(weights::optional_sets(dir, WEIGHTS_STEM, read_set)?);
-        Ok(p)
+        let sets = weights::load_sets(ctx, Self::MODEL_IDENTIFIER, WEIGHTS_STEM)?;
+        Ok(Self::with_sets(sets))
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
         // Clean-fitted weights are never used on another chain: the chain picks the set.
-        self.net = weights::selected(Self::MODEL_IDENTIFIER, &self.sets, &cfg.chain)?;
-        let n = &self.net;
-        weights::check_trained_for(
-            "LSTM",
-            n.dt_s,
-            n.horizon_steps,
-            cfg.sample_period_s,
-            cfg.horizon_s,
-        )
+        self.net = weights::configured(Self::MODEL_IDENTIFIER, &self.sets, cfg)?;
+        Ok(())
     }
 
     fn history_len(&self) -> usize {

@@ -26,10 +26,9 @@ pub use packed::FastNet;
 
 use packed::Packed;
 use predictor_common::lstm_cell::{dense, LstmLayer};
-use predictor_common::weights::WeightsFile;
+use predictor_common::weights::{TrainedNet, WeightsFile};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
-use std::path::Path;
 
 pub use predictor_common::weights::{WeightsError, MAX_SIZE};
 pub use predictor_common::weights_writer::{f16_to_f32, f32_to_f16, serialize, NamedTensor};
@@ -61,16 +60,19 @@ pub struct LstmNet {
     pub fc3_b: Vec<f32>,
 }
 
-impl LstmNet {
-    /// Read and validate a weights file.
-    pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
-        let bytes = predictor_common::weights::read(path)?;
-        Self::from_bytes(&bytes, &path.display().to_string())
+impl TrainedNet for LstmNet {
+    const FORMAT: &'static str = FORMAT;
+    const WHAT: &'static str = "LSTM";
+
+    fn trained_dt_s(&self) -> f64 {
+        self.dt_s
     }
 
-    /// Parse and validate; `file` names the source in messages.
-    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
-        let w = WeightsFile::parse(bytes, file, FORMAT)?;
+    fn trajectory_steps(&self) -> usize {
+        self.horizon_steps
+    }
+
+    fn from_weights(w: &WeightsFile) -> Result<Self, WeightsError> {
         let dt_s = w.dt_s()?;
         let hidden = w.size("hidden")?;
         let fc = w.size("fc")?;
@@ -101,7 +103,9 @@ impl LstmNet {
             fc3_b: get("fc3.bias", &[m2])?,
         })
     }
+}
 
+impl LstmNet {
     /// All tensors with their names and shapes (the file's content).
     pub fn to_tensors(&self) -> Vec<NamedTensor> {
         let (h, f, m2) = (self.hidden, self.fc, 2 * self.horizon_steps);

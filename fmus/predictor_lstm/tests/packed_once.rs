@@ -2,6 +2,7 @@
 //! that packs per call, for every shipped set, and a change of the network in use is followed
 //! (the packed copy belongs to one network).
 
+use predictor_common::weights::TrainedNet as _;
 use predictor_common::Predictor;
 use predictor_lstm::{FastNet, Lstm, LstmNet};
 use std::path::PathBuf;

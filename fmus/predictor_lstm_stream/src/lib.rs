@@ -26,9 +26,10 @@ pub mod net;
 pub mod restore;
 
 pub use net::{LstmState, StreamNet, WeightsError};
+pub use predictor_common::weights::TrainedNet;
 
 use fmi2_export::{InstantiateContext, ModelError};
-use predictor_common::weights::{self, SetChain, WeightsFile};
+use predictor_common::weights::{self, SetChain};
 use predictor_common::{Config, Predictor, PredictorFmu};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -98,23 +99,14 @@ impl Predictor for LstmStream {
     type Extra = ();
 
     fn load(ctx: &InstantiateContext) -> Result<Self, ModelError> {
-        let dir = weights::resource_dir(ctx, Self::MODEL_IDENTIFIER, WEIGHTS_FILE)?;
-        let mut p = Self::from_file(&dir.join(WEIGHTS_FILE))?;
-        p.sets
-            .extend(weights::optional_sets(dir, WEIGHTS_STEM, read_set)?);
-        Ok(p)
+        let (net, sets): weights::WeightSets<StreamNet> =
+            weights::load_sets(ctx, Self::MODEL_IDENTIFIER, WEIGHTS_STEM)?;
+        let state = LstmState::zeros(net.hidden);
+        Ok(LstmStream { net, sets, state })
     }
 
     fn configure(&mut self, cfg: &Config) -> Result<(), ModelError> {
-        self.net = weights::selected(Self::MODEL_IDENTIFIER, &self.sets, &cfg.chain)?;
-        let n = &self.net;
-        weights::check_trained_for(
-            "streaming LSTM",
-            n.dt_s,
-            n.horizon_steps,
-            cfg.sample_period_s,
-            cfg.horizon_s,
-        )?;
+        self.net = weights::configured(Self::MODEL_IDENTIFIER, &self.sets, cfg)?;
         self.state = LstmState::zeros(self.net.hidden);
         Ok(())
     }
@@ -149,14 +141,7 @@ impl Predictor for LstmStream {
 
 /// Read one weight set and the chain its metadata declares.
 pub fn read_set(path: &std::path::Path) -> Result<(SetChain, StreamNet), ModelError> {
-    let err = |e: predictor_common::weights::WeightsError| ModelError::Error(e.to_string());
-    let bytes = predictor_common::weights::read(path).map_err(err)?;
-    let file = path.display().to_string();
-    let net = StreamNet::from_bytes(&bytes, &file).map_err(err)?;
-    let chain = WeightsFile::parse(&bytes, &file, net::FORMAT)
-        .and_then(|w| w.chain())
-        .map_err(err)?;
-    Ok((chain, net))
+    weights::read_set(path)
 }
 
 /// The FMU model type.

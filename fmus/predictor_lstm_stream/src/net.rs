@@ -27,14 +27,13 @@
 //! products in 8 partial sums, PyTorch's grouping of the gate sums).
 
 use predictor_common::lstm_cell::{dense_into, LstmLayer};
-use predictor_common::weights::WeightsFile;
+use predictor_common::weights::{TrainedNet, WeightsFile};
 use serde::{Deserialize, Serialize};
 
 pub use predictor_common::lstm_cell::dot;
 pub use predictor_common::weights::WeightsError;
 pub use predictor_common::weights_writer::NamedTensor;
 use std::collections::HashMap;
-use std::path::Path;
 
 /// Format tag in the metadata.
 pub const FORMAT: &str = "predictor_lstm_stream/1";
@@ -92,16 +91,19 @@ impl LstmState {
     }
 }
 
-impl StreamNet {
-    /// Read and validate a weights file.
-    pub fn from_file(path: &Path) -> Result<Self, WeightsError> {
-        let bytes = predictor_common::weights::read(path)?;
-        Self::from_bytes(&bytes, &path.display().to_string())
+impl TrainedNet for StreamNet {
+    const FORMAT: &'static str = FORMAT;
+    const WHAT: &'static str = "streaming LSTM";
+
+    fn trained_dt_s(&self) -> f64 {
+        self.dt_s
     }
 
-    /// Parse and validate; `file` names the source in messages.
-    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<Self, WeightsError> {
-        let w = WeightsFile::parse(bytes, file, FORMAT)?;
+    fn trajectory_steps(&self) -> usize {
+        self.horizon_steps
+    }
+
+    fn from_weights(w: &WeightsFile) -> Result<Self, WeightsError> {
         let dt_s = w.dt_s()?;
         let hidden = w.size("hidden")?;
         let fc = w.size("fc")?;
@@ -130,7 +132,9 @@ impl StreamNet {
             fc2_b: get("fc2.bias", &[m2])?,
         })
     }
+}
 
+impl StreamNet {
     /// All tensors with names and shapes (the file's content).
     pub fn to_tensors(&self) -> Vec<NamedTensor> {
         let (h, f, m2) = (self.hidden, self.fc, 2 * self.horizon_steps);

@@ -19,6 +19,7 @@ use anyhow::Result;
 use candle_core::{DType, Device, Tensor};
 use fmi2_export::ModelError;
 use predictor_common::testing::instantiate;
+use predictor_common::weights::TrainedNet as _;
 use predictor_common::Predictor;
 use std::path::Path;
 use std::time::Instant;

@@ -20,6 +20,7 @@ use crate::eval::{
 };
 use crate::seas::{Chain, SeaSpec};
 use anyhow::Result;
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::LstmNet;
 use predictor_lstm_stream::{LstmStream, StreamNet};
 use std::fmt::Write as _;

@@ -10,6 +10,7 @@ use candle_core::{DType, Device, IndexOp, Tensor};
 use candle_nn::{Module, VarBuilder, RNN};
 use lstm_train::lstm::{self, CandleNet};
 use predictor_common::vr;
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::{Lstm, LstmNet, WEIGHTS_FILE};
 use std::path::PathBuf;
 

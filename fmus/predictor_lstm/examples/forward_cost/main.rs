@@ -11,6 +11,7 @@
 //! own figures only.
 mod torch;
 
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::{FastNet, LstmNet};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -8,6 +8,7 @@ use super::{flag, opt};
 use crate::bank::{self, BankConfig, ChainData};
 use crate::seas::{self, Chain, SeaSpec};
 use anyhow::{bail, Context, Result};
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::LstmNet;
 use std::path::{Path, PathBuf};
 

@@ -8,6 +8,7 @@ use crate::data;
 use crate::lstm::{as_stored, report_eval, series, train, Series, TrainConfig};
 use crate::seas::Chain;
 use anyhow::{Context, Result};
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::LstmNet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -5,6 +5,7 @@
 use super::{test_sea, TrajectoryPredictor, MAX_STEPS};
 use crate::data::DT_S;
 use anyhow::{Context, Result};
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::LstmNet;
 use predictor_lstm_stream::{LstmStream, StreamNet};
 use predictor_wiener::{wiener_weights, ResponseSpectrum, WienerWeights};

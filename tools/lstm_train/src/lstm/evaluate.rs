@@ -4,6 +4,7 @@
 use super::series::{window_ends, Series};
 use crate::data::DT_S;
 use anyhow::Result;
+use predictor_common::weights::TrainedNet as _;
 use predictor_lstm::net::{self, LstmNet};
 use std::time::Instant;
 
