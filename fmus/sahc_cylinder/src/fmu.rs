@@ -3,6 +3,7 @@
 
 use crate::controller::{pid_sample, PidParams, PidState};
 use crate::physics::{self, Mode, Params, State};
+use crate::rhs::{substep, RhsConstants};
 use fmi2_export::stepping::Grid;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
 use modeldesc::{Builder, ModelDescription};
@@ -236,7 +237,18 @@ impl SahcCylinder {
         tension_n: f64,
     ) -> (bool, bool) {
         let mut stroke = false;
-        let mut valve = self.params.mode == Mode::Active && self.pid_state.saturated;
+        let mode = self.params.mode;
+        let mut valve = mode == Mode::Active && self.pid_state.saturated;
+        if !crate::policy::integrates(mode) {
+            // Locked: nothing moves and the PID does not sample; only the grid advances (the
+            // gas-law anchor is set once, for the p_acc output).
+            if self.gas.is_none() {
+                self.gas = Some(physics::GasExpansion::at(&self.params, self.state.x_m));
+            }
+            while self.grid.next(t_end_s).is_some() {}
+            return (stroke, valve);
+        }
+        let k = RhsConstants::new(&self.params);
         while let Some(s) = self.grid.next(t_end_s) {
             let gas = match self.gas {
                 Some(g) if g.covers(self.state.x_m) => g,
@@ -246,21 +258,21 @@ impl SahcCylinder {
                     g
                 }
             };
-            let mode = self.params.mode;
             if crate::policy::sample_due(mode, s.at_grid, s.start_n, self.last_sample, self.ratio) {
                 pid_sample(&self.pid, &mut self.pid_state, x_ref, self.state.x_m);
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;
             }
-            self.state = physics::rk4_step_gas(
-                &self.params,
+            let (y, beyond) = substep(
+                &k,
                 &self.state,
                 tension_n,
                 self.pid_state.x_v_m,
                 s.h_s,
                 &gas,
             );
-            stroke |= self.state.x_m.abs() > self.params.stroke_m;
+            self.state = y;
+            stroke |= beyond;
         }
         (stroke, valve)
     }

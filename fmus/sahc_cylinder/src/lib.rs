@@ -3,6 +3,7 @@
 //! (Eqs. 15–19, gas spring, valve, piston), with a discrete PID position loop (Sect. 4).
 //!
 //! * [`physics`] — plant parameters, state, Eqs. 15–19, RK4 step, the Eq. 3 transform (pure).
+//! * [`rhs`] — the right-hand side with held inputs, the RK4 sub-step (pure).
 //! * [`controller`] — the sampled PID with anti-windup (pure).
 //! * [`policy`] — when the PID samples, which modes integrate, the clamp after a step.
 //! * [`fmu`] — the FMI variable table and `fmi2_export::Model` implementation.
@@ -17,6 +18,7 @@ pub mod controller;
 pub mod fmu;
 pub mod physics;
 pub mod policy;
+pub mod rhs;
 
 pub use fmu::SahcCylinder;
 

@@ -25,8 +25,9 @@
 //!
 //! Units: SI throughout (m, s, kg, N, Pa, m³, m³/s).
 
-use crate::policy;
-use fmi2_export::stepping::{rk4, Derivative, Rk4Sum, StateVector};
+use fmi2_export::stepping::StateVector;
+
+pub use crate::rhs::{rk4_step, rk4_step_gas, HeldRhs};
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity used to turn the paper's tonnes into newtons [m/s²].
@@ -426,142 +427,21 @@ pub fn derivatives_gas(p: &Params, s: &State, tension_n: f64, x_v_m: f64, p_gas_
     }
 }
 
-/// One classical RK4 step of length `h_s` with tension and valve opening held (ZOH), followed
-/// by the cavitation clamp P ≥ p_min. In `Locked` mode the state is returned unchanged
-/// (both rules: [`crate::policy`]).
-pub fn rk4_step(p: &Params, s: &State, tension_n: f64, x_v_m: f64, h_s: f64) -> State {
-    rk4_step_gas(p, s, tension_n, x_v_m, h_s, &GasExpansion::at(p, s.x_m))
-}
-
-/// Eqs. 15–19 for one sub-step with its held inputs (top tension, valve opening) and every
-/// constant of the right-hand side computed once: the valve gain C_d·ω·x_v and its port
-/// branch, 2/ρ, 1/m_c, the laminar-zone scale, and Eq. 15 through a [`GasExpansion`]. Same
-/// equations as [`derivatives`] (which stays the literal reference; test
-/// `held_rhs_agrees_with_derivatives`), one division per evaluation instead of five and one
-/// `powf` per anchor instead of one per evaluation.
-#[derive(Debug, Clone, Copy)]
-pub struct HeldRhs<'a> {
-    p: &'a Params,
-    gas: &'a GasExpansion,
-    active: bool,
-    /// C_d·ω·x_v (x_v clamped to ±valve_limit) [m²].
-    kq: f64,
-    forward: bool,
-    two_over_rho: f64,
-    inv_lam: f64,
-    /// √(2Δp_lam/ρ) [m/s].
-    lam_scale: f64,
-    inv_mass: f64,
-    tension_n: f64,
-}
-
-impl<'a> HeldRhs<'a> {
-    /// The right-hand side for `tension_n` and `x_v_m` held, Eq. 15 through `gas`.
-    pub fn new(p: &'a Params, gas: &'a GasExpansion, tension_n: f64, x_v_m: f64) -> HeldRhs<'a> {
-        let xv = x_v_m.clamp(-p.valve_limit_m, p.valve_limit_m);
-        HeldRhs {
-            p,
-            gas,
-            active: p.mode == Mode::Active,
-            kq: p.cd * p.throttle_gradient_m * xv,
-            forward: xv >= 0.0,
-            two_over_rho: 2.0 / p.oil_density_kg_m3,
-            inv_lam: 1.0 / p.dp_laminar_pa,
-            lam_scale: (2.0 * p.dp_laminar_pa / p.oil_density_kg_m3).sqrt(),
-            inv_mass: 1.0 / p.piston_mass_kg,
-            tension_n,
-        }
-    }
-
-    /// [`orifice`] with the constants above.
-    #[inline(always)]
-    fn orifice(&self, dp_pa: f64) -> f64 {
-        let a = dp_pa.abs();
-        if a >= self.p.dp_laminar_pa {
-            (a * self.two_over_rho).sqrt().copysign(dp_pa)
-        } else {
-            let u = dp_pa * self.inv_lam;
-            self.lam_scale * (u * (1.25 - 0.25 * u * u))
-        }
-    }
-
-    /// Time derivatives at `s` (the `Passive` or `Active` branch of [`derivatives`]; `Locked`
-    /// is handled by the integrator).
-    #[inline(always)]
-    pub fn eval(&self, s: &State) -> State {
-        let p = self.p;
-        let mut f = 2.0 * p.area_passive_m2 * self.gas.pressure(p, s.x_m)
-            - self.tension_n
-            - p.damping_n_s_m * s.v_m_s;
-        if s.x_m.abs() > p.stroke_m {
-            f += end_stop_force(p, s.x_m, s.v_m_s);
-        }
-        if !self.active {
-            return State {
-                x_m: s.v_m_s,
-                v_m_s: f * self.inv_mass,
-                p1_pa: 0.0,
-                p2_pa: 0.0,
-            };
-        }
-        let p1 = s.p1_pa.max(p.p_min_pa);
-        let p2 = s.p2_pa.max(p.p_min_pa);
-        let ps = p.supply_pressure_pa;
-        let (q1, q2) = if self.forward {
-            (self.kq * self.orifice(ps - p1), self.kq * self.orifice(p2))
-        } else {
-            (self.kq * self.orifice(p1), self.kq * self.orifice(ps - p2))
-        };
-        let aa = p.area_active_m2;
-        let vmin = 1e-3 * p.chamber_volume_m3;
-        let v1 = (p.chamber_volume_m3 + aa * s.x_m).max(vmin);
-        let v2 = (p.chamber_volume_m3 - aa * s.x_m).max(vmin);
-        // β/V1 and β/V2 from one division
-        let b = p.bulk_modulus_pa / (v1 * v2);
-        f += 2.0 * aa * (p1 - p2);
-        State {
-            x_m: s.v_m_s,
-            v_m_s: f * self.inv_mass,
-            p1_pa: b * v2 * (0.5 * q1 - aa * s.v_m_s),
-            p2_pa: b * v1 * (aa * s.v_m_s - 0.5 * q2),
-        }
-    }
-}
-
-impl Derivative<State> for HeldRhs<'_> {
-    #[inline(always)]
-    fn derivative(&mut self, _t_s: f64, y: &State) -> State {
-        self.eval(y)
-    }
-}
-
-/// [`rk4_step`] with Eq. 15 evaluated through `gas` (an expansion about a nearby displacement,
-/// kept by the FMU across sub-steps) and the right-hand side of [`HeldRhs`]; the step is the
-/// shared [`fmi2_export::stepping::rk4`] ([`Rk4Sum::Paired`]).
-pub fn rk4_step_gas(
-    p: &Params,
-    s: &State,
-    tension_n: f64,
-    x_v_m: f64,
-    h_s: f64,
-    gas: &GasExpansion,
-) -> State {
-    if !policy::integrates(p.mode) {
-        return *s;
-    }
-    let rhs = HeldRhs::new(p, gas, tension_n, x_v_m);
-    let n = rk4(0.0, s, h_s, Rk4Sum::Paired, rhs);
-    policy::clamp_after_step(p, n)
-}
-
 /// Hydraulic power drawn from the supply, P_s·q_supply [W] (0 unless active).
 pub fn supply_power(p: &Params, s: &State, x_v_m: f64) -> f64 {
     if p.mode != Mode::Active {
         return 0.0;
     }
     let xv = x_v_m.clamp(-p.valve_limit_m, p.valve_limit_m);
-    let q = valve_flows(p, xv, s.p1_pa.max(p.p_min_pa), s.p2_pa.max(p.p_min_pa));
-    p.supply_pressure_pa * q.q_supply_m3_s
+    // the supply port's one flow of [`valve_flows`] (P→1 for x_v ≥ 0, P→2 otherwise)
+    let k = p.cd * p.throttle_gradient_m * xv;
+    let ps = p.supply_pressure_pa;
+    let q_supply = if xv >= 0.0 {
+        k * orifice(p, ps - s.p1_pa.max(p.p_min_pa))
+    } else {
+        -(k * orifice(p, ps - s.p2_pa.max(p.p_min_pa)))
+    };
+    ps * q_supply
 }
 
 /// Vertical displacement of a body point at (x, z) in the body frame after heave z_b and pitch θ
@@ -617,47 +497,6 @@ mod tests {
     }
 
     #[test]
-    fn held_rhs_agrees_with_derivatives() {
-        // states across the stroke (end stops included), laminar and turbulent orifice, both
-        // valve directions, the pressure clamp, passive and active mode
-        for mode in [Mode::Passive, Mode::Active] {
-            let p = Params {
-                mode,
-                ..Params::table3()
-            };
-            for &x in &[-2.7, -1.2, 0.0, 0.004, 1.9, 2.6] {
-                let gas = GasExpansion::at(&p, x + 1e-3);
-                for &(v, p1, p2) in &[
-                    (0.0, 10e6, 10e6),
-                    (0.8, 19.8e6, 0.3e6),
-                    (-1.1, 0.05e6, 19.9e6),
-                    (0.2, 12e6, 7e6),
-                ] {
-                    for &xv in &[0.0, 0.03, -0.07, 0.2] {
-                        let s = State {
-                            x_m: x,
-                            v_m_s: v,
-                            p1_pa: p1,
-                            p2_pa: p2,
-                        };
-                        let t = 5.2e6;
-                        let a = derivatives(&p, &s, t, xv);
-                        let b = HeldRhs::new(&p, &gas, t, xv).eval(&s);
-                        let close = |u: f64, w: f64, scale: f64| (u - w).abs() <= 1e-11 * scale;
-                        assert!(
-                            close(a.x_m, b.x_m, 1.0)
-                                && close(a.v_m_s, b.v_m_s, 1e3)
-                                && close(a.p1_pa, b.p1_pa, 1e9)
-                                && close(a.p2_pa, b.p2_pa, 1e9),
-                            "{mode:?} x {x} v {v} p1 {p1} p2 {p2} xv {xv}: {a:?} vs {b:?}"
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
     fn gas_stiffness_matches_finite_difference_of_eq15() {
         let p = Params::table3();
         let h = 1e-6;
@@ -694,6 +533,36 @@ mod tests {
         // Reverse pressure (P1 > Ps) flows back into the supply (sgn term of Eq. 18).
         let q = valve_flows(&p, 0.05, 21e6, p2);
         assert!(q.q1_m3_s < 0.0);
+    }
+
+    #[test]
+    fn supply_power_is_supply_pressure_times_the_supply_port_flow() {
+        let p = Params::table3();
+        for &(xv, p1, p2) in &[
+            (0.05, 8e6, 12e6),
+            (-0.03, 8e6, 12e6),
+            (0.2, 21e6, 0.05e6),
+            (-0.2, 0.05e6, 19.9e6),
+        ] {
+            let s = State {
+                x_m: 0.3,
+                v_m_s: 0.1,
+                p1_pa: p1,
+                p2_pa: p2,
+            };
+            let xc = f64::clamp(xv, -p.valve_limit_m, p.valve_limit_m);
+            let q = valve_flows(&p, xc, p1.max(p.p_min_pa), p2.max(p.p_min_pa));
+            assert_eq!(
+                supply_power(&p, &s, xv),
+                p.supply_pressure_pa * q.q_supply_m3_s,
+                "x_v {xv}"
+            );
+            let passive = Params {
+                mode: Mode::Passive,
+                ..p
+            };
+            assert_eq!(supply_power(&passive, &s, xv), 0.0);
+        }
     }
 
     #[test]

@@ -9,7 +9,11 @@
 //!   point, its output held (ZOH) in between;
 //! * [`Mode::Locked`] does not integrate: the piston stays where it is;
 //! * in [`Mode::Active`] the chamber pressures are clamped to P ≥ p_min after each step
-//!   (cavitation; the right-hand side reads the clamped pressures too).
+//!   (cavitation; the right-hand side reads the clamped pressures too);
+//! * a sub-step is cut into equal RK4 steps where the orifice pole of the active chambers,
+//!   λ = β/V·½·C_d·ω·|x_v|·max|dq̂/dΔp|, would put λ·h beyond [`RK4_REAL_LIMIT`]: this only
+//!   happens with the valve wide open and one chamber nearly empty (|x_c| ≳ 2 m), where
+//!   λ exceeds 1000 1/s ([`rk4_splits`]).
 
 use crate::physics::{Mode, Params, State};
 
@@ -29,6 +33,41 @@ pub fn sample_due(mode: Mode, at_grid: bool, n: u64, last_sample: Option<u64>, r
         None => n % ratio == 0,
     };
     mode == Mode::Active && at_grid && due
+}
+
+/// Largest λ·h an RK4 step may take on a real pole: the method's stability limit is 2.785,
+/// and the bound of [`rk4_splits`] is taken at the start of the sub-step, so 10 % are kept
+/// for the chamber volume changing over it.
+pub const RK4_REAL_LIMIT: f64 = 2.5;
+
+/// β·½·C_d·ω·max|dq̂/dΔp| [m²/s] in [`Mode::Active`], 0 otherwise: the orifice pole of a
+/// chamber of volume V at valve opening x_v is at most this·|x_v|/V [1/s]. The largest slope
+/// of the regularised orifice law ([`crate::physics::orifice`]) is its laminar slope at Δp = 0,
+/// 1.25·√(2/(ρ·Δp_lam)).
+pub fn orifice_pole_gain(p: &Params) -> f64 {
+    if p.mode != Mode::Active {
+        return 0.0;
+    }
+    let slope = 1.25 * (2.0 / (p.oil_density_kg_m3 * p.dp_laminar_pa)).sqrt();
+    p.bulk_modulus_pa * 0.5 * p.cd * p.throttle_gradient_m * slope
+}
+
+/// The number of equal RK4 steps a sub-step of `h_s` from displacement `x_m` with valve
+/// opening `x_v_m` held is cut into: the smallest n with λ·h/n ≤ [`RK4_REAL_LIMIT`], λ the
+/// orifice pole bound `gain`·|x_v|/V_min ([`orifice_pole_gain`]) of the smaller active chamber
+/// V_min = V10 − A_a·|x_c| (guarded as in the right-hand side). 1 almost always; at most 64.
+#[inline]
+pub fn rk4_splits(p: &Params, gain: f64, x_m: f64, x_v_m: f64, h_s: f64) -> u32 {
+    let xv = x_v_m.abs().min(p.valve_limit_m);
+    let v_min =
+        (p.chamber_volume_m3 - p.area_active_m2 * x_m.abs()).max(1e-3 * p.chamber_volume_m3);
+    let lam_h = gain * xv * h_s;
+    let allowed = RK4_REAL_LIMIT * v_min;
+    if lam_h <= allowed {
+        return 1;
+    }
+    // NaN (a non-finite state, reported by the caller) gives 1 as well
+    ((lam_h / allowed).ceil() as u32).clamp(1, 64)
 }
 
 /// Whether the plant state moves in `mode` (everything but [`Mode::Locked`]).
