@@ -33,7 +33,7 @@ impl Default for Settings {
 }
 
 /// Default RK4 sub-step [s].
-pub const DEFAULT_INTERNAL_STEP_S: f64 = 2e-3;
+pub const DEFAULT_INTERNAL_STEP_S: f64 = 2.5e-3;
 
 fmi2_export::variables! {
     pub fn table() -> [Settings] { let d = Params::table3(); let c = PidParams::default(); };
@@ -121,7 +121,7 @@ fmi2_export::variables! {
     Real INTERNAL_STEP: Parameter Fixed "internal_step" .unit("s").start(DEFAULT_INTERNAL_STEP_S)
         .above(0.0).max(DEFAULT_INTERNAL_STEP_S)
         .bind_f64(|s| &mut s.internal_step_s)
-        .describe("Fixed RK4 sub-step on the grid t0 + n*dt (<= 2 ms)");
+        .describe("Fixed RK4 sub-step on the grid t0 + n*dt (<= 2.5 ms; cut further where a nearly empty chamber needs it)");
     Real END_STOP_STIFFNESS: Parameter Fixed "end_stop_stiffness" .unit("N/m")
         .start(d.end_stop_stiffness_n_m).above(0.0)
         .bind_f64(|s| &mut s.params.end_stop_stiffness_n_m)
@@ -192,7 +192,7 @@ pub struct SahcCylinder {
 }
 
 impl SahcCylinder {
-    /// A model with the Table 3 defaults, grid at t0 = 0 with dt = 1 ms (for in-process use).
+    /// A model with the given parameters at rest, its grid starting at `t0_s` with step `dt_s` (for in-process use).
     pub fn with_params(
         params: Params,
         pid: PidParams,
@@ -522,32 +522,39 @@ mod tests {
             let b = run(0.01, mode);
             assert_eq!(a, b, "deterministic");
         }
-        // Constant inputs: 2 ms, 4 ms, 10 ms and 50 ms (multiples of the 2 ms internal step)
-        // give bit-identical states.
-        for mode in [1, 2] {
-            let mut res = vec![];
-            for h in [0.002f64, 0.004, 0.01, 0.05] {
-                let (mut m, mut v) = make(mode, &[(vr::X_POSITION, 30.0)]);
-                v.set_real(vr::HEAVE_REF, 0.5);
-                v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
-                let n = (2.0 / h).round() as usize;
-                for k in 0..n {
-                    m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+        // Constant inputs: 2 ms, 4 ms, 10 ms and 50 ms (multiples of a 2 ms internal step), and
+        // 2.5, 5, 10 and 50 ms (of the 2.5 ms default) give bit-identical states.
+        for (dt, hs) in [
+            (0.002, [0.002f64, 0.004, 0.01, 0.05]),
+            (DEFAULT_INTERNAL_STEP_S, [0.0025, 0.005, 0.01, 0.05]),
+        ] {
+            for mode in [1, 2] {
+                let mut res = vec![];
+                for h in hs {
+                    let (mut m, mut v) =
+                        make(mode, &[(vr::X_POSITION, 30.0), (vr::INTERNAL_STEP, dt)]);
+                    v.set_real(vr::HEAVE_REF, 0.5);
+                    v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
+                    let n = (2.0 / h).round() as usize;
+                    for k in 0..n {
+                        m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+                    }
+                    res.push((m.state, m.pid_state.x_v_m));
                 }
-                res.push((m.state, m.pid_state.x_v_m));
-            }
-            for r in &res[1..] {
-                assert_eq!(*r, res[0], "mode {mode}");
+                for r in &res[1..] {
+                    assert_eq!(*r, res[0], "mode {mode}, internal step {dt}");
+                }
             }
         }
     }
 
     #[test]
     fn non_multiple_steps_stay_on_the_grid() {
-        // 5 ms steps end half-way between the 2 ms grid points; the result must match the 2 ms
-        // run to integration accuracy and the grid must advance by whole internal steps.
+        // 5 ms steps end half-way between the grid points of a 2 ms internal step; the result
+        // must match the 2 ms run to integration accuracy and the grid must advance by whole
+        // internal steps.
         let go = |h: f64| {
-            let (mut m, mut v) = make(2, &[]);
+            let (mut m, mut v) = make(2, &[(vr::INTERNAL_STEP, 0.002)]);
             v.set_real(vr::HEAVE_REF, 0.5);
             v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
             let n = (2.0 / h).round() as usize;
