@@ -250,27 +250,16 @@ impl SahcCylinder {
         }
         let k = RhsConstants::new(&self.params);
         while let Some(s) = self.grid.next(t_end_s) {
-            let gas = match self.gas {
+            let gas = match &mut self.gas {
                 Some(g) if g.covers(self.state.x_m) => g,
-                _ => {
-                    let g = physics::GasExpansion::at(&self.params, self.state.x_m);
-                    self.gas = Some(g);
-                    g
-                }
+                g => g.insert(physics::GasExpansion::at(&self.params, self.state.x_m)),
             };
             if crate::policy::sample_due(mode, s.at_grid, s.start_n, self.last_sample, self.ratio) {
                 pid_sample(&self.pid, &mut self.pid_state, x_ref, self.state.x_m);
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;
             }
-            let (y, beyond) = substep(
-                &k,
-                &self.state,
-                tension_n,
-                self.pid_state.x_v_m,
-                s.h_s,
-                &gas,
-            );
+            let (y, beyond) = substep(&k, &self.state, tension_n, self.pid_state.x_v_m, s.h_s, gas);
             self.state = y;
             stroke |= beyond;
         }

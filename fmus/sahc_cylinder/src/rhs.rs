@@ -110,12 +110,15 @@ impl<'a> HeldRhs<'a> {
         }
     }
 
-    /// [`crate::physics::orifice`] with the constants above.
+    /// [`crate::physics::orifice`] with the constants above; the sign by branch (the
+    /// turbulent branches are `±√(|Δp|·2/ρ)`, the same values as `√(|Δp|·2/ρ)·sgn Δp`).
     #[inline(always)]
     fn orifice(&self, dp_pa: f64) -> f64 {
-        let a = dp_pa.abs();
-        if a >= self.k.p.dp_laminar_pa {
-            (a * self.k.two_over_rho).sqrt().copysign(dp_pa)
+        let lam = self.k.p.dp_laminar_pa;
+        if dp_pa >= lam {
+            (dp_pa * self.k.two_over_rho).sqrt()
+        } else if dp_pa <= -lam {
+            -((-dp_pa) * self.k.two_over_rho).sqrt()
         } else {
             let u = dp_pa * self.k.inv_lam;
             self.k.lam_scale * (u * (1.25 - 0.25 * u * u))
