@@ -294,9 +294,11 @@ impl SahcCylinder {
             self.x_position_m,
         );
         self.write_outputs_with(values, x_ref);
+        values.set_real(vr::P0, self.params.p0());
     }
 
-    /// [`Self::write_outputs`] with x_ref already computed from the current inputs.
+    /// [`Self::write_outputs`] with x_ref already computed from the current inputs, and without
+    /// the calculated parameter `p0`, which only changes at `exit_initialization`.
     fn write_outputs_with(&self, values: &mut Values, x_ref_m: f64) {
         let p = &self.params;
         let s = &self.state;
@@ -313,7 +315,6 @@ impl SahcCylinder {
         values.set_real(vr::X_V, self.pid_state.x_v_m);
         values.set_real(vr::POWER, physics::supply_power(p, s, self.pid_state.x_v_m));
         values.set_real(vr::FORCE_ACTIVE, physics::active_force(p, s));
-        values.set_real(vr::P0, p.p0());
         values.set_boolean(vr::STROKE_SATURATED, self.stroke_flag);
         values.set_boolean(vr::VALVE_SATURATED, self.valve_flag);
     }

@@ -451,9 +451,11 @@ pub fn point_vertical_displacement(heave_m: f64, pitch_rad: f64, x_m: f64, z_m: 
     x_m * pitch_rad.sin() + z_m * (pitch_rad.cos() - 1.0) + heave_m
 }
 
-/// Compensation reference of a lifter at x on the deck (z = 0): x_c,ref = −Δz_lifter [m].
+/// Compensation reference of a lifter at x on the deck (z = 0): x_c,ref = −Δz_lifter =
+/// −(x·sinθ + z_b) [m] ([`point_vertical_displacement`] at z = 0, where its cos term vanishes
+/// and is not evaluated).
 pub fn compensation_reference(heave_m: f64, pitch_rad: f64, x_m: f64) -> f64 {
-    -point_vertical_displacement(heave_m, pitch_rad, x_m, 0.0)
+    -(x_m * pitch_rad.sin() + heave_m)
 }
 
 #[cfg(test)]
@@ -592,6 +594,12 @@ mod tests {
         let dz = point_vertical_displacement(0.3, th, 40.0, 0.0);
         assert!((dz - (0.3 + 40.0 * th.sin())).abs() < 1e-15);
         assert!((compensation_reference(0.3, th, -40.0) - (-0.3 + 40.0 * th.sin())).abs() < 1e-15);
+        for (zb, th, x) in [(0.3, 0.02, -40.0), (-1.2, -0.013, 30.0), (0.7, 0.0, 10.0)] {
+            assert_eq!(
+                compensation_reference(zb, th, x),
+                -point_vertical_displacement(zb, th, x, 0.0)
+            );
+        }
         // +x end goes up for positive pitch (paper Eq. 3)
         assert!(point_vertical_displacement(0.0, 0.01, 10.0, 0.0) > 0.0);
     }
