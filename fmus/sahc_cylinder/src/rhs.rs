@@ -42,6 +42,8 @@ pub struct RhsConstants {
     cd_omega: f64,
     /// 1e-3·V10, the guard of the chamber volumes [m³].
     vmin: f64,
+    /// (V10 − guard)/2: below this |A_a·x_c| [m³] the guard cannot act.
+    unguarded_aa_x: f64,
     /// 2/ρ [m³/kg].
     two_over_rho: f64,
     /// 1/Δp_lam [1/Pa].
@@ -64,6 +66,7 @@ impl RhsConstants {
             two_aa: 2.0 * p.area_active_m2,
             cd_omega: p.cd * p.throttle_gradient_m,
             vmin: 1e-3 * p.chamber_volume_m3,
+            unguarded_aa_x: 0.5 * (p.chamber_volume_m3 - 1e-3 * p.chamber_volume_m3),
             two_over_rho: 2.0 / p.oil_density_kg_m3,
             inv_lam: 1.0 / p.dp_laminar_pa,
             lam_scale: (2.0 * p.dp_laminar_pa / p.oil_density_kg_m3).sqrt(),
@@ -125,6 +128,22 @@ impl<'a> HeldRhs<'a> {
         }
     }
 
+    /// V1 = V10 + A_a·x_c and V2 = V10 − A_a·x_c from `aa_x` = A_a·x_c, each guarded at
+    /// 1e-3·V10. Inside the stroke neither guard can act (|A_a·x_c| < (V10 − guard)/2 leaves
+    /// both far above it), so one test replaces the two.
+    #[inline(always)]
+    fn volumes(&self, aa_x: f64) -> (f64, f64) {
+        let cv = self.k.p.chamber_volume_m3;
+        if aa_x.abs() < self.k.unguarded_aa_x {
+            (cv + aa_x, cv - aa_x)
+        } else {
+            (
+                max_of(cv + aa_x, self.k.vmin),
+                max_of(cv - aa_x, self.k.vmin),
+            )
+        }
+    }
+
     /// Time derivatives at `s` (the `Passive` or `Active` branch of
     /// [`crate::physics::derivatives`]; `Locked` is handled by the integrator).
     #[inline(always)]
@@ -155,8 +174,7 @@ impl<'a> HeldRhs<'a> {
         };
         let (h1, h2) = (self.half_kq * h1, self.half_kq * h2);
         let aa = p.area_active_m2;
-        let v1 = max_of(p.chamber_volume_m3 + aa * s.x_m, k.vmin);
-        let v2 = max_of(p.chamber_volume_m3 - aa * s.x_m, k.vmin);
+        let (v1, v2) = self.volumes(aa * s.x_m);
         // β/V1 and β/V2 from one division
         let b = p.bulk_modulus_pa / (v1 * v2);
         let aav = aa * s.v_m_s;
