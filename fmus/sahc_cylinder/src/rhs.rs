@@ -2,7 +2,7 @@
 //! (Eqs. 15–19 as in [`crate::physics::derivatives`], arranged for speed).
 //!
 //! * [`RhsConstants`] — everything that depends on the parameters only (β, 2A_p, 1/m_c, the
-//!   orifice's laminar-zone scale, ...), computed once per instance instead of once per sub-step.
+//!   orifice's laminar-zone scale, ...), computed once per communication step.
 //! * [`HeldRhs`] — the right-hand side for one sub-step: top tension and valve opening held
 //!   (ZOH), the valve's port branch and gain fixed, Eq. 15 through a [`GasExpansion`]. One
 //!   division per evaluation.
@@ -10,9 +10,9 @@
 //!   clamp; [`substep`] — a sub-step cut into as many RK4 steps as the orifice pole needs
 //!   ([`policy::rk4_splits`]).
 //!
-//! Same arithmetic, operation for operation, as the right-hand side the crate shipped with:
-//! the constants only moved out of the evaluation (test `held_rhs_agrees_with_derivatives`
-//! compares with the literal [`crate::physics::derivatives`]).
+//! The constants only move out of the evaluation; each value is what the same operations give in
+//! their plain arrangement (test `held_rhs_agrees_with_derivatives` compares with the literal
+//! [`crate::physics::derivatives`]).
 
 use crate::physics::{end_stop_force, GasExpansion, Mode, Params, State};
 use crate::policy;
