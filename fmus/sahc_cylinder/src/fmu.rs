@@ -166,7 +166,8 @@ fmi2_export::variables! {
 /// One SAHC instance (one lifter).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SahcCylinder {
-    /// Plant parameters (read at exit_initialization).
+    /// Plant parameters (read at exit_initialization; fixed for the life of the instance: build
+    /// a new one with [`Self::with_params`] to change them).
     pub params: Params,
     /// Controller parameters.
     pub pid: PidParams,
@@ -189,6 +190,10 @@ pub struct SahcCylinder {
     /// state, so the sub-steps do not depend on where the communication steps start.
     #[serde(default)]
     gas: Option<physics::GasExpansion>,
+    /// The right-hand side's constants from `params`, computed at construction (and after a
+    /// deserialised state, on first use); `params` is not to change after construction.
+    #[serde(skip)]
+    rhs: Option<RhsConstants>,
 }
 
 impl SahcCylinder {
@@ -213,6 +218,7 @@ impl SahcCylinder {
             stroke_flag: false,
             valve_flag: false,
             gas: None,
+            rhs: Some(RhsConstants::new(&params)),
         }
     }
 
@@ -248,7 +254,14 @@ impl SahcCylinder {
             while self.grid.next(t_end_s).is_some() {}
             return (stroke, valve);
         }
-        let k = RhsConstants::new(&self.params);
+        let k = &*self
+            .rhs
+            .get_or_insert_with(|| RhsConstants::new(&self.params));
+        debug_assert_eq!(
+            k.params(),
+            &self.params,
+            "params changed after construction"
+        );
         while let Some(s) = self.grid.next(t_end_s) {
             let gas = match &mut self.gas {
                 Some(g) if g.covers(self.state.x_m) => g,
@@ -259,7 +272,7 @@ impl SahcCylinder {
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;
             }
-            let (y, beyond) = substep(&k, &self.state, tension_n, self.pid_state.x_v_m, s.h_s, gas);
+            let (y, beyond) = substep(k, &self.state, tension_n, self.pid_state.x_v_m, s.h_s, gas);
             self.state = y;
             stroke |= beyond;
         }
