@@ -2,7 +2,7 @@
 //! (Eqs. 15–19 as in [`crate::physics::derivatives`], arranged for speed).
 //!
 //! * [`RhsConstants`] — everything that depends on the parameters only (β, 2A_p, 1/m_c, the
-//!   orifice's laminar-zone scale, ...), computed once per communication step.
+//!   orifice's laminar-zone scale, ...), computed once per instance (the FMU keeps them).
 //! * [`HeldRhs`] — the right-hand side for one sub-step: top tension and valve opening held
 //!   (ZOH), the valve's port branch and gain fixed, Eq. 15 through a [`GasExpansion`]. One
 //!   division per evaluation.
@@ -19,7 +19,7 @@ use crate::policy;
 use fmi2_export::stepping::{rk4, Derivative, Rk4Sum};
 
 /// `max(a, b)` for a `b` that is never NaN: the same value as `f64::max` (a NaN `a` gives `b`)
-/// in one instruction instead of five.
+/// without its handling of a NaN `b`.
 #[inline(always)]
 fn max_of(a: f64, b: f64) -> f64 {
     if a > b {
