@@ -3,6 +3,7 @@
 
 use crate::controller::{pid_sample, PidParams, PidState};
 use crate::physics::{self, Mode, Params, State};
+use crate::rhs::{substep, RhsConstants};
 use fmi2_export::stepping::Grid;
 use fmi2_export::{InstantiateContext, Log, LogLevel, Model, ModelError, Values};
 use modeldesc::{Builder, ModelDescription};
@@ -32,7 +33,7 @@ impl Default for Settings {
 }
 
 /// Default RK4 sub-step [s].
-pub const DEFAULT_INTERNAL_STEP_S: f64 = 2e-3;
+pub const DEFAULT_INTERNAL_STEP_S: f64 = 2.5e-3;
 
 fmi2_export::variables! {
     pub fn table() -> [Settings] { let d = Params::table3(); let c = PidParams::default(); };
@@ -120,7 +121,7 @@ fmi2_export::variables! {
     Real INTERNAL_STEP: Parameter Fixed "internal_step" .unit("s").start(DEFAULT_INTERNAL_STEP_S)
         .above(0.0).max(DEFAULT_INTERNAL_STEP_S)
         .bind_f64(|s| &mut s.internal_step_s)
-        .describe("Fixed RK4 sub-step on the grid t0 + n*dt (<= 2 ms)");
+        .describe("Fixed RK4 sub-step on the grid t0 + n*dt (<= 2.5 ms; cut further where a nearly empty chamber needs it)");
     Real END_STOP_STIFFNESS: Parameter Fixed "end_stop_stiffness" .unit("N/m")
         .start(d.end_stop_stiffness_n_m).above(0.0)
         .bind_f64(|s| &mut s.params.end_stop_stiffness_n_m)
@@ -165,7 +166,8 @@ fmi2_export::variables! {
 /// One SAHC instance (one lifter).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SahcCylinder {
-    /// Plant parameters (read at exit_initialization).
+    /// Plant parameters (read at exit_initialization; fixed for the life of the instance: build
+    /// a new one with [`Self::with_params`] to change them).
     pub params: Params,
     /// Controller parameters.
     pub pid: PidParams,
@@ -188,10 +190,14 @@ pub struct SahcCylinder {
     /// state, so the sub-steps do not depend on where the communication steps start.
     #[serde(default)]
     gas: Option<physics::GasExpansion>,
+    /// The right-hand side's constants from `params`, computed at construction (and after a
+    /// deserialised state, on first use); `params` is not to change after construction.
+    #[serde(skip)]
+    rhs: Option<RhsConstants>,
 }
 
 impl SahcCylinder {
-    /// A model with the Table 3 defaults, grid at t0 = 0 with dt = 1 ms (for in-process use).
+    /// A model with the given parameters at rest, its grid starting at `t0_s` with step `dt_s` (for in-process use).
     pub fn with_params(
         params: Params,
         pid: PidParams,
@@ -212,6 +218,7 @@ impl SahcCylinder {
             stroke_flag: false,
             valve_flag: false,
             gas: None,
+            rhs: Some(RhsConstants::new(&params)),
         }
     }
 
@@ -236,31 +243,38 @@ impl SahcCylinder {
         tension_n: f64,
     ) -> (bool, bool) {
         let mut stroke = false;
-        let mut valve = self.params.mode == Mode::Active && self.pid_state.saturated;
+        let mode = self.params.mode;
+        let mut valve = mode == Mode::Active && self.pid_state.saturated;
+        if !crate::policy::integrates(mode) {
+            // Locked: nothing moves and the PID does not sample; only the grid advances (the
+            // gas-law anchor is set once, for the p_acc output).
+            if self.gas.is_none() {
+                self.gas = Some(physics::GasExpansion::at(&self.params, self.state.x_m));
+            }
+            while self.grid.next(t_end_s).is_some() {}
+            return (stroke, valve);
+        }
+        let k = &*self
+            .rhs
+            .get_or_insert_with(|| RhsConstants::new(&self.params));
+        debug_assert_eq!(
+            k.params(),
+            &self.params,
+            "params changed after construction"
+        );
         while let Some(s) = self.grid.next(t_end_s) {
-            let gas = match self.gas {
+            let gas = match &mut self.gas {
                 Some(g) if g.covers(self.state.x_m) => g,
-                _ => {
-                    let g = physics::GasExpansion::at(&self.params, self.state.x_m);
-                    self.gas = Some(g);
-                    g
-                }
+                g => g.insert(physics::GasExpansion::at(&self.params, self.state.x_m)),
             };
-            let mode = self.params.mode;
             if crate::policy::sample_due(mode, s.at_grid, s.start_n, self.last_sample, self.ratio) {
                 pid_sample(&self.pid, &mut self.pid_state, x_ref, self.state.x_m);
                 self.last_sample = Some(s.start_n);
                 valve |= self.pid_state.saturated;
             }
-            self.state = physics::rk4_step_gas(
-                &self.params,
-                &self.state,
-                tension_n,
-                self.pid_state.x_v_m,
-                s.h_s,
-                &gas,
-            );
-            stroke |= self.state.x_m.abs() > self.params.stroke_m;
+            let (y, beyond) = substep(k, &self.state, tension_n, self.pid_state.x_v_m, s.h_s, gas);
+            self.state = y;
+            stroke |= beyond;
         }
         (stroke, valve)
     }
@@ -293,9 +307,11 @@ impl SahcCylinder {
             self.x_position_m,
         );
         self.write_outputs_with(values, x_ref);
+        values.set_real(vr::P0, self.params.p0());
     }
 
-    /// [`Self::write_outputs`] with x_ref already computed from the current inputs.
+    /// [`Self::write_outputs`] with x_ref already computed from the current inputs, and without
+    /// the calculated parameter `p0`, which only changes at `exit_initialization`.
     fn write_outputs_with(&self, values: &mut Values, x_ref_m: f64) {
         let p = &self.params;
         let s = &self.state;
@@ -312,7 +328,6 @@ impl SahcCylinder {
         values.set_real(vr::X_V, self.pid_state.x_v_m);
         values.set_real(vr::POWER, physics::supply_power(p, s, self.pid_state.x_v_m));
         values.set_real(vr::FORCE_ACTIVE, physics::active_force(p, s));
-        values.set_real(vr::P0, p.p0());
         values.set_boolean(vr::STROKE_SATURATED, self.stroke_flag);
         values.set_boolean(vr::VALVE_SATURATED, self.valve_flag);
     }
@@ -510,32 +525,39 @@ mod tests {
             let b = run(0.01, mode);
             assert_eq!(a, b, "deterministic");
         }
-        // Constant inputs: 2 ms, 4 ms, 10 ms and 50 ms (multiples of the 2 ms internal step)
-        // give bit-identical states.
-        for mode in [1, 2] {
-            let mut res = vec![];
-            for h in [0.002f64, 0.004, 0.01, 0.05] {
-                let (mut m, mut v) = make(mode, &[(vr::X_POSITION, 30.0)]);
-                v.set_real(vr::HEAVE_REF, 0.5);
-                v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
-                let n = (2.0 / h).round() as usize;
-                for k in 0..n {
-                    m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+        // Constant inputs: 2 ms, 4 ms, 10 ms and 50 ms (multiples of a 2 ms internal step), and
+        // 2.5, 5, 10 and 50 ms (of the 2.5 ms default) give bit-identical states.
+        for (dt, hs) in [
+            (0.002, [0.002f64, 0.004, 0.01, 0.05]),
+            (DEFAULT_INTERNAL_STEP_S, [0.0025, 0.005, 0.01, 0.05]),
+        ] {
+            for mode in [1, 2] {
+                let mut res = vec![];
+                for h in hs {
+                    let (mut m, mut v) =
+                        make(mode, &[(vr::X_POSITION, 30.0), (vr::INTERNAL_STEP, dt)]);
+                    v.set_real(vr::HEAVE_REF, 0.5);
+                    v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
+                    let n = (2.0 / h).round() as usize;
+                    for k in 0..n {
+                        m.do_step(&mut v, k as f64 * h, h, &mut NoLog).unwrap();
+                    }
+                    res.push((m.state, m.pid_state.x_v_m));
                 }
-                res.push((m.state, m.pid_state.x_v_m));
-            }
-            for r in &res[1..] {
-                assert_eq!(*r, res[0], "mode {mode}");
+                for r in &res[1..] {
+                    assert_eq!(*r, res[0], "mode {mode}, internal step {dt}");
+                }
             }
         }
     }
 
     #[test]
     fn non_multiple_steps_stay_on_the_grid() {
-        // 5 ms steps end half-way between the 2 ms grid points; the result must match the 2 ms
-        // run to integration accuracy and the grid must advance by whole internal steps.
+        // 5 ms steps end half-way between the grid points of a 2 ms internal step; the result
+        // must match the 2 ms run to integration accuracy and the grid must advance by whole
+        // internal steps.
         let go = |h: f64| {
-            let (mut m, mut v) = make(2, &[]);
+            let (mut m, mut v) = make(2, &[(vr::INTERNAL_STEP, 0.002)]);
             v.set_real(vr::HEAVE_REF, 0.5);
             v.set_real(vr::TENSION, v.real(vr::STATIC_LOAD) + 3e5);
             let n = (2.0 / h).round() as usize;
