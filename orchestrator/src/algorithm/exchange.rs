@@ -214,6 +214,19 @@ impl FixedStepAlgorithm {
         group: bool,
         repeat: bool,
     ) -> Result<(), SlaveError> {
+        self.set_inputs_of(&mut *slaves[i], i, group, repeat)
+    }
+
+    /// [`set_inputs_mode`](Self::set_inputs_mode) on slave `s` (instance `i`), for the
+    /// stepping loop to call on a concrete slave type.
+    #[inline]
+    pub(super) fn set_inputs_of<S: Slave + ?Sized>(
+        &mut self,
+        s: &mut S,
+        i: usize,
+        group: bool,
+        repeat: bool,
+    ) -> Result<(), SlaveError> {
         let sc = &self.config.strong_coupling;
         let ex = &self.exchange;
         let p = &mut self.ports[i];
@@ -223,21 +236,39 @@ impl FixedStepAlgorithm {
                 p.real_in.buf[k] = v;
             }
         } else {
-            // the plain exchange: factor·y + offset from the precomputed source index
-            for ((b, &src), &(f, o)) in p.real_in.buf.iter_mut().zip(&p.real_in.src).zip(&p.real_fo)
-            {
-                *b = ex.reals.get(src).copied().unwrap_or(f64::NAN) * f + o;
-            }
+            Self::gather(p, ex);
         }
+        if !p.real_in.vrs.is_empty() {
+            s.set_real(&p.real_in.vrs, &p.real_in.buf)?;
+        }
+        if !(p.int_in.vrs.is_empty() && p.bool_in.vrs.is_empty()) {
+            Self::set_discrete(s, p, ex)?;
+        }
+        Ok(())
+    }
+
+    /// The plain exchange into port `p`'s Real input values: factor·y + offset from the
+    /// precomputed source index.
+    #[inline]
+    pub(super) fn gather(p: &mut Port, ex: &Exchange) {
+        for ((b, &src), &(f, o)) in p.real_in.buf.iter_mut().zip(&p.real_in.src).zip(&p.real_fo) {
+            *b = ex.reals.get(src).copied().unwrap_or(f64::NAN) * f + o;
+        }
+    }
+
+    /// The Integer and Boolean inputs of port `p` from the buffers (out of line: few
+    /// instances have them, and the Real path stays short).
+    #[inline(never)]
+    pub(super) fn set_discrete<S: Slave + ?Sized>(
+        s: &mut S,
+        p: &mut Port,
+        ex: &Exchange,
+    ) -> Result<(), SlaveError> {
         for k in 0..p.int_in.vrs.len() {
             p.int_in.buf[k] = ex.integers[p.int_in.src[k]];
         }
         for k in 0..p.bool_in.vrs.len() {
             p.bool_in.buf[k] = ex.booleans[p.bool_in.src[k]];
-        }
-        let s = &mut slaves[i];
-        if !p.real_in.vrs.is_empty() {
-            s.set_real(&p.real_in.vrs, &p.real_in.buf)?;
         }
         if !p.int_in.vrs.is_empty() {
             s.set_integer(&p.int_in.vrs, &p.int_in.buf)?;
@@ -254,7 +285,7 @@ impl FixedStepAlgorithm {
         slaves: &mut [Box<dyn Slave>],
         i: usize,
     ) -> Result<(), SlaveError> {
-        self.set_inputs_mode(slaves, i, false, false)
+        self.set_inputs_of(&mut *slaves[i], i, false, false)
     }
 
     /// Read the outputs of instance `i` into the buffers.
@@ -263,15 +294,39 @@ impl FixedStepAlgorithm {
         slaves: &mut [Box<dyn Slave>],
         i: usize,
     ) -> Result<(), SlaveError> {
+        self.get_outputs_of(&mut *slaves[i], i)
+    }
+
+    /// [`get_outputs`](Self::get_outputs) from slave `s` (instance `i`).
+    #[inline]
+    pub(super) fn get_outputs_of<S: Slave + ?Sized>(
+        &mut self,
+        s: &mut S,
+        i: usize,
+    ) -> Result<(), SlaveError> {
         let p = &self.ports[i];
-        let s = &mut slaves[i];
         let ex = &mut self.exchange;
         if !p.real_out.is_empty() {
-            s.get_real(
-                &p.real_out,
-                &mut ex.reals[p.real_at..p.real_at + p.real_out.len()],
-            )?;
+            let out = ex
+                .reals
+                .get_mut(p.real_at..p.real_at + p.real_out.len())
+                .unwrap_or_default();
+            s.get_real(&p.real_out, out)?;
         }
+        if !(p.int_out.is_empty() && p.bool_out.is_empty()) {
+            Self::get_discrete(s, p, ex)?;
+        }
+        Ok(())
+    }
+
+    /// The Integer and Boolean outputs of port `p` into the buffers (out of line, as
+    /// [`set_discrete`](Self::set_discrete)).
+    #[inline(never)]
+    pub(super) fn get_discrete<S: Slave + ?Sized>(
+        s: &mut S,
+        p: &Port,
+        ex: &mut Exchange,
+    ) -> Result<(), SlaveError> {
         if !p.int_out.is_empty() {
             s.get_integer(
                 &p.int_out,

@@ -8,7 +8,7 @@ use super::{
     AlgorithmConfig, AlgorithmError, AlgorithmKind, Exchange, ResolvedConnection, StepStats,
     StepTiming, Termination,
 };
-use crate::slave::{Slave, StateHandle, StepOutcome};
+use crate::slave::{Slave, SlaveError, StateHandle, StepOutcome};
 use modeldesc::VarType;
 use std::time::Instant;
 
@@ -138,9 +138,13 @@ impl FixedStepAlgorithm {
     }
 
     /// Is this call of instance `i` one of those timed?
-    fn timed(&mut self, i: usize) -> bool {
+    #[inline]
+    pub(super) fn timed(&mut self, i: usize) -> bool {
+        if self.time_every == 0 {
+            return false;
+        }
         match self.time_countdown.get_mut(i) {
-            Some(c) if self.time_every != 0 => {
+            Some(c) => {
                 if *c == 0 {
                     *c = self.time_every - 1;
                     true
@@ -164,19 +168,60 @@ impl FixedStepAlgorithm {
         t: f64,
         h: f64,
     ) -> Result<(), AlgorithmError> {
-        self.stats[i].steps += 1;
+        self.step_of(&mut *slaves[i], i, n, t, h)
+    }
+
+    /// [`step_one`](Self::step_one) on slave `s` (instance `i`), for the stepping loop to
+    /// call on a concrete slave type.
+    #[inline]
+    pub(super) fn step_of<S: Slave + ?Sized>(
+        &mut self,
+        s: &mut S,
+        i: usize,
+        n: u64,
+        t: f64,
+        h: f64,
+    ) -> Result<(), AlgorithmError> {
+        if let Some(st) = self.stats.get_mut(i) {
+            st.steps += 1;
+        }
         let r = if self.timed(i) {
-            let t_start = Instant::now();
-            let r = slaves[i].do_step(t, h);
-            let dt = t_start.elapsed().as_nanos() as u64;
-            let st = &mut self.stats[i];
+            self.clocked(i, || s.do_step(t, h))
+        } else {
+            s.do_step(t, h)
+        };
+        match r {
+            Ok(StepOutcome::Complete) => Ok(()),
+            other => self.step_outcome(other, i, n, t, h),
+        }
+    }
+
+    /// Run `call` (a `do_step`) under the clock, the time added to instance `i`'s statistics.
+    #[inline(never)]
+    pub(super) fn clocked<R>(&mut self, i: usize, call: impl FnOnce() -> R) -> R {
+        let t_start = Instant::now();
+        let r = call();
+        let dt = t_start.elapsed().as_nanos() as u64;
+        if let Some(st) = self.stats.get_mut(i) {
             st.timed += 1;
             st.total_ns += dt;
             st.max_ns = st.max_ns.max(dt);
-            r
-        } else {
-            slaves[i].do_step(t, h)
-        };
+        }
+        r
+    }
+
+    /// A step that did not simply complete: a request to end the simulation is kept in
+    /// [`terminated`](Self::terminated), a discard or an error is the step's error.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn step_outcome(
+        &mut self,
+        r: Result<StepOutcome, SlaveError>,
+        i: usize,
+        n: u64,
+        t: f64,
+        h: f64,
+    ) -> Result<(), AlgorithmError> {
         match r {
             Ok(StepOutcome::Complete) => Ok(()),
             Ok(StepOutcome::Terminated {
@@ -199,6 +244,12 @@ impl FixedStepAlgorithm {
             }),
             Err(e) => Err(AlgorithmError::at(n, t)(e)),
         }
+    }
+
+    /// The error for a plan instance without a slave (the execution checks the count first).
+    #[cold]
+    pub(super) fn no_slave(i: usize) -> AlgorithmError {
+        AlgorithmError::Config(format!("no slave for instance index {i} of the plan"))
     }
 
     fn check_slaves(&self, slaves: &[Box<dyn Slave>]) -> Result<(), AlgorithmError> {
@@ -288,10 +339,11 @@ impl FixedStepAlgorithm {
         h: f64,
     ) -> Result<(), AlgorithmError> {
         let t = t0 + n as f64 * h;
-        match self.config.kind {
+        let r = match self.config.kind {
             AlgorithmKind::Jacobi => self.step_jacobi(slaves, n, t, h),
             AlgorithmKind::GaussSeidel => self.step_gauss_seidel(slaves, n, t, h),
-        }
+        };
+        r.map_err(|e| *e)
     }
 }
 

@@ -3,8 +3,15 @@
 //! whose step ends now are read.
 
 use super::fixed_step::due;
-use super::{AlgorithmError, FixedStepAlgorithm};
+use super::fmu_turn::{Failed, Turn};
+use super::FixedStepAlgorithm;
 use crate::slave::Slave;
+
+/// The passes of a Jacobi macro step (the const parameter of
+/// [`FixedStepAlgorithm::jacobi_pass`]).
+const SET_INPUTS: u8 = 0;
+const STEP: u8 = 1;
+const GET_OUTPUTS: u8 = 2;
 
 impl FixedStepAlgorithm {
     /// Macro step `n → n+1` from `t` with base step `h`, Jacobi order.
@@ -14,37 +21,58 @@ impl FixedStepAlgorithm {
         n: u64,
         t: f64,
         h: f64,
-    ) -> Result<(), AlgorithmError> {
-        let err = AlgorithmError::at(n, t);
-        for u in 0..self.plan.len() {
-            if self.plan[u].strong || !due(n, self.plan[u].decimation) {
-                continue;
-            }
-            let i = self.plan[u].members[0];
-            self.set_inputs(slaves, i).map_err(&err)?;
-        }
+    ) -> Result<(), Failed> {
+        self.jacobi_pass::<SET_INPUTS>(slaves, n, t, h)?;
         // Strong groups iterate here, seeing only t_n values of the other units
         // (whose outputs are read after every unit has stepped).
-        for u in 0..self.plan.len() {
-            let d = self.plan[u].decimation;
-            if !due(n, d) {
-                continue;
-            }
-            if self.plan[u].strong {
-                self.step_group(slaves, u, n, t, h)?;
-            } else {
-                let i = self.plan[u].members[0];
-                self.step_one(slaves, i, n, t, h * d as f64)?;
-            }
-        }
+        self.jacobi_pass::<STEP>(slaves, n, t, h)?;
         // A decimated slave publishes when its step has ended in time (libcosim's
         // `fixed_step_algorithm` transfers at the same point).
+        self.jacobi_pass::<GET_OUTPUTS>(slaves, n, t, h)
+    }
+
+    /// One pass over the units: the due ones get their inputs, step, or publish.
+    fn jacobi_pass<const PASS: u8>(
+        &mut self,
+        slaves: &mut [Box<dyn Slave>],
+        n: u64,
+        t: f64,
+        h: f64,
+    ) -> Result<(), Failed> {
         for u in 0..self.plan.len() {
-            if self.plan[u].strong || !due(n + 1, self.plan[u].decimation) {
+            let unit = &self.plan[u];
+            let (d, i, strong) = (unit.decimation, unit.lead, unit.strong);
+            let due_now = if PASS == GET_OUTPUTS {
+                due(n + 1, d)
+            } else {
+                due(n, d)
+            };
+            if !due_now || (strong && PASS != STEP) {
                 continue;
             }
-            let i = self.plan[u].members[0];
-            self.get_outputs(slaves, i).map_err(&err)?;
+            if strong {
+                self.step_group(slaves, u, n, t, h)?;
+                continue;
+            }
+            let Some(s) = slaves.get_mut(i) else {
+                return Err(Box::new(Self::no_slave(i)));
+            };
+            let hd = h * d as f64;
+            match s.as_fmu() {
+                Some(f) => match PASS {
+                    SET_INPUTS => self.set_inputs_fmu(f, i, n, t)?,
+                    STEP => self.step_fmu(f, i, n, t, hd)?,
+                    _ => self.get_outputs_fmu(f, i, n, t)?,
+                },
+                None => {
+                    let turn = Turn {
+                        set: PASS == SET_INPUTS,
+                        step: PASS == STEP,
+                        get: PASS == GET_OUTPUTS,
+                    };
+                    self.slave_turn(&mut **s, i, n, t, hd, turn)?
+                }
+            }
         }
         Ok(())
     }

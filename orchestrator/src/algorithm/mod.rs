@@ -48,6 +48,7 @@ mod connection;
 mod error;
 mod exchange;
 mod fixed_step;
+mod fmu_turn;
 mod gauss_seidel;
 pub mod graph;
 mod jacobi;

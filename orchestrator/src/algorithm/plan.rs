@@ -13,6 +13,8 @@ pub(super) const NO_GROUP: usize = usize::MAX;
 #[derive(Debug)]
 pub(super) struct PlanUnit {
     pub(super) members: Vec<usize>,
+    /// `members[0]`, the one instance of a unit that is not a strongly coupled group.
+    pub(super) lead: usize,
     pub(super) strong: bool,
     pub(super) decimation: u64,
 }
@@ -113,6 +115,7 @@ pub(super) fn build(
             }
             plan.units.push(PlanUnit {
                 members: u.members.clone(),
+                lead: u.members.first().copied().unwrap_or(0),
                 strong: true,
                 decimation: d,
             });
@@ -120,6 +123,7 @@ pub(super) fn build(
             for &m in &u.members {
                 plan.units.push(PlanUnit {
                     members: vec![m],
+                    lead: m,
                     strong: false,
                     decimation: decimation[m] as u64,
                 });

@@ -56,6 +56,7 @@ impl Slave for FmuSlave {
         let s = unsafe { (self.lib.api.exit_initialization_mode)(self.c) };
         self.check("fmi2ExitInitializationMode", s)
     }
+    #[inline]
     fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), SlaveError> {
         if !self.begin("fmi2SetReal", vr.len(), values.len())? {
             return Ok(());
@@ -64,6 +65,7 @@ impl Slave for FmuSlave {
         let s = unsafe { (self.lib.api.set_real)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) };
         self.check("fmi2SetReal", s)
     }
+    #[inline]
     fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), SlaveError> {
         if !self.begin("fmi2GetReal", vr.len(), values.len())? {
             return Ok(());
@@ -73,6 +75,7 @@ impl Slave for FmuSlave {
             unsafe { (self.lib.api.get_real)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
         self.check("fmi2GetReal", s)
     }
+    #[inline]
     fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), SlaveError> {
         if !self.begin("fmi2SetInteger", vr.len(), values.len())? {
             return Ok(());
@@ -82,6 +85,7 @@ impl Slave for FmuSlave {
             unsafe { (self.lib.api.set_integer)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) };
         self.check("fmi2SetInteger", s)
     }
+    #[inline]
     fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result<(), SlaveError> {
         if !self.begin("fmi2GetInteger", vr.len(), values.len())? {
             return Ok(());
@@ -92,6 +96,7 @@ impl Slave for FmuSlave {
         };
         self.check("fmi2GetInteger", s)
     }
+    #[inline]
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), SlaveError> {
         if !self.begin("fmi2SetBoolean", vr.len(), values.len())? {
             return Ok(());
@@ -105,6 +110,7 @@ impl Slave for FmuSlave {
         };
         self.check("fmi2SetBoolean", s)
     }
+    #[inline]
     fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<(), SlaveError> {
         if !self.begin("fmi2GetBoolean", vr.len(), values.len())? {
             return Ok(());
@@ -158,6 +164,7 @@ impl Slave for FmuSlave {
         }
         Ok(())
     }
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, SlaveError> {
         self.guard("fmi2DoStep")?;
         // SAFETY: live instance, plain values.
@@ -212,5 +219,8 @@ impl Slave for FmuSlave {
     }
     fn log_counts(&self) -> LogCounts {
         FmuSlave::log_counts(self)
+    }
+    fn as_fmu(&mut self) -> Option<&mut FmuSlave> {
+        Some(self)
     }
 }

@@ -8,9 +8,11 @@
 //! per instance; the last ones are attached to the error of a failing call.
 //!
 //! Parts: [`library`] (loading), [`instance`] (instantiation, status mapping), [`calls`] (the
-//! [`crate::slave::Slave`] calls), [`state`] (FMU states), [`log`] (log messages), [`error`].
+//! [`crate::slave::Slave`] calls), [`direct`] (the stepping loop's calls, statuses as they
+//! came), [`state`] (FMU states), [`log`] (log messages), [`error`].
 
 mod calls;
+mod direct;
 mod error;
 pub mod ffi;
 mod instance;

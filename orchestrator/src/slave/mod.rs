@@ -175,6 +175,13 @@ pub trait Slave: Send {
     fn log_counts(&self) -> LogCounts {
         LogCounts::default()
     }
+
+    /// This slave as an FMU instance, `None` for any other kind: the stepping loop then makes
+    /// the value and step calls on the concrete [`FmuSlave`](crate::fmu::FmuSlave) (static
+    /// calls, inlined), the same calls with the same checks as through this trait.
+    fn as_fmu(&mut self) -> Option<&mut crate::fmu::FmuSlave> {
+        None
+    }
 }
 
 /// Check that a value-reference slice and a value slice have the same length.
