@@ -1,6 +1,7 @@
 //! The model description of a model type, computed once per process and cached: the variable
 //! table, its GUID, and lookup tables value reference -> variable per FMI type.
 
+use crate::access::{self, Access};
 use crate::model::Model;
 use modeldesc::{ModelDescription, ScalarVariable, VarType};
 use std::any::TypeId;
@@ -17,6 +18,8 @@ pub struct Described {
     pub guid: String,
     /// Per type (Real, Integer, Boolean, String): vr -> index into `md.variables`.
     index: [Vec<Option<usize>>; 4],
+    /// Per type, parallel to `index`: the checks of the set and get path.
+    access: [Vec<Access>; 4],
     /// A table error (duplicate value reference), reported at `fmi2Instantiate`.
     pub table_error: Option<String>,
     /// `modelDescription.xml` with the GUID filled, built on first request.
@@ -24,6 +27,7 @@ pub struct Described {
 }
 
 /// Position of a type in the per-type arrays.
+#[inline]
 pub fn type_slot(t: VarType) -> usize {
     match t {
         VarType::Real => 0,
@@ -74,10 +78,12 @@ impl Described {
                 }
             }
         }
+        let access = index.each_ref().map(|ix| access::table(&md, ix));
         Described {
             md,
             guid,
             index,
+            access,
             table_error,
             xml: OnceLock::new(),
         }
@@ -96,6 +102,16 @@ impl Described {
     pub fn var(&self, t: VarType, vr: u32) -> Option<&ScalarVariable> {
         let i = (*self.index.get(type_slot(t))?.get(vr as usize)?)?;
         self.md.variables.get(i)
+    }
+
+    /// The set/get checks of type `t`, entry `vr` for each value reference up to the largest
+    /// declared (an index past it, or an entry not `known`, is no variable).
+    #[inline]
+    pub fn access(&self, t: VarType) -> &[Access] {
+        self.access
+            .get(type_slot(t))
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
     }
 
     /// Number of value-reference slots of a type (max vr + 1).

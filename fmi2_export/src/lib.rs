@@ -18,6 +18,7 @@
 )]
 
 pub mod abi;
+pub mod access;
 pub mod describe;
 pub mod guard;
 pub mod instance;

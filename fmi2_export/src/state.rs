@@ -187,6 +187,7 @@ impl Func {
     ];
 
     /// THE allowed-state table: the states in which each function may be called.
+    #[inline]
     pub const fn allowed(self) -> u16 {
         match self {
             Func::GetTypesPlatform | Func::GetVersion => START | LIVE | IN_PROGRESS | FATAL,
@@ -220,6 +221,7 @@ impl Func {
     }
 
     /// May this function be called in `state`?
+    #[inline]
     pub const fn allowed_in(self, state: State) -> bool {
         self.allowed() & state.bit() != 0
     }

@@ -6,7 +6,7 @@ use crate::describe::{type_name, Described};
 use crate::guard::{error, from_model, guard, Fail, Res};
 use crate::instance::Instance;
 use crate::log::c_text;
-use crate::model::Model;
+use crate::model::{Model, Values};
 use crate::state::{Func, State};
 use crate::types::*;
 use modeldesc::{ScalarVariable, VarType};
@@ -43,7 +43,10 @@ pub(super) fn missing(t: VarType, v: &ScalarVariable) -> Fail {
     ))
 }
 
-/// Shared body of the four getters.
+/// Shared body of the three scalar getters: `fast` reads the store's slot of a known value
+/// reference (`None` where the store has none); an unknown reference or a missing slot takes
+/// `read` after the full [`lookup`], which names what is wrong.
+#[allow(clippy::too_many_arguments)]
 unsafe fn get_values<M: Model, T>(
     c: fmi2Component,
     f: Func,
@@ -51,6 +54,7 @@ unsafe fn get_values<M: Model, T>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut T,
+    fast: impl Fn(&Values, u32) -> Option<T>,
     read: impl Fn(&mut Instance<M>, &ScalarVariable) -> Res<T>,
 ) -> fmi2Status {
     unsafe {
@@ -62,9 +66,16 @@ unsafe fn get_values<M: Model, T>(
             let out = slice_mut(value, nvr, "value[]")?;
             refresh(inst)?;
             let desc = inst.desc;
+            let table = desc.access(t);
             for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-                let var = lookup(desc, t, r)?;
-                *o = read(inst, var)?;
+                let quick = match table.get(r as usize) {
+                    Some(a) if a.known => fast(&inst.values, r),
+                    _ => None,
+                };
+                *o = match quick {
+                    Some(x) => x,
+                    None => read(inst, lookup(desc, t, r)?)?,
+                };
             }
             Ok(fmi2OK)
         })
@@ -86,6 +97,7 @@ pub unsafe extern "C" fn get_real<M: Model>(
             vr,
             nvr,
             value,
+            Values::get_real,
             |inst, v| {
                 inst.values
                     .get_real(v.value_reference)
@@ -110,6 +122,7 @@ pub unsafe extern "C" fn get_integer<M: Model>(
             vr,
             nvr,
             value,
+            Values::get_integer,
             |inst, v| {
                 inst.values
                     .get_integer(v.value_reference)
@@ -134,6 +147,10 @@ pub unsafe extern "C" fn get_boolean<M: Model>(
             vr,
             nvr,
             value,
+            |vals, r| {
+                vals.get_boolean(r)
+                    .map(|b| if b { fmi2True } else { fmi2False })
+            },
             |inst, v| {
                 inst.values
                     .get_boolean(v.value_reference)

@@ -4,6 +4,7 @@
 use super::get::{lookup, missing};
 use super::ptr::{slice, text};
 use crate::guard::{error, guard, Res};
+use crate::instance::Instance;
 use crate::model::{Model, Values};
 use crate::state::{Func, State};
 use crate::types::*;
@@ -63,9 +64,34 @@ fn range_check(
     }
 }
 
+/// Do all values pass the [`Access`](crate::access::Access) checks (settable now, finite,
+/// within the declared range) and have a slot in the store, which holds `slots` values of
+/// this type? Then setting them is nothing but writing them: no error, no warning.
+#[inline]
+fn all_taken<M: Model, T: Copy>(
+    inst: &Instance<M>,
+    t: VarType,
+    vrs: &[u32],
+    vals: &[T],
+    as_f64: &impl Fn(T) -> f64,
+    slots: usize,
+) -> bool {
+    let after_init = inst.state == State::StepComplete;
+    let table = inst.desc.access(t);
+    vrs.iter().zip(vals.iter()).all(|(&r, &x)| {
+        let v = as_f64(x);
+        (r as usize) < slots
+            && v.is_finite()
+            && table
+                .get(r as usize)
+                .is_some_and(|a| a.takes(v, after_init))
+    })
+}
+
 #[allow(clippy::too_many_arguments)]
-/// Shared body of the four setters: validate every value first, then write all (so a failed
-/// call changes nothing).
+/// Shared body of the three scalar setters: validate every value first, then write all (so a
+/// failed call changes nothing). A call that [`all_taken`] passes is written at once; any
+/// other goes through `check` per value, which names the variable and the rule.
 unsafe fn set_values<M: Model, T: Copy>(
     c: fmi2Component,
     f: Func,
@@ -73,6 +99,8 @@ unsafe fn set_values<M: Model, T: Copy>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
+    as_f64: impl Fn(T) -> f64,
+    slots: impl Fn(&Values) -> usize,
     check: impl Fn(&ScalarVariable, T) -> Res<Option<String>>,
     write: impl Fn(&mut Values, u32, T) -> bool,
 ) -> fmi2Status {
@@ -84,6 +112,13 @@ unsafe fn set_values<M: Model, T: Copy>(
             let vrs = slice(vr, nvr, "vr[]")?;
             let vals = slice(value, nvr, "value[]")?;
             let desc = inst.desc;
+            if all_taken(inst, t, vrs, vals, &as_f64, slots(&inst.values)) {
+                for (&r, &x) in vrs.iter().zip(vals.iter()) {
+                    write(&mut inst.values, r, x);
+                }
+                inst.dirty = true;
+                return Ok(fmi2OK);
+            }
             let mut warnings = Vec::new();
             let mut targets = Vec::with_capacity(nvr.min(1024));
             for (&r, &x) in vrs.iter().zip(vals.iter()) {
@@ -128,6 +163,8 @@ pub unsafe extern "C" fn set_real<M: Model>(
             vr,
             nvr,
             value,
+            |x| x,
+            |vals| vals.reals.len(),
             |v, x| {
                 if !x.is_finite() {
                     return Err(error(format!(
@@ -166,6 +203,8 @@ pub unsafe extern "C" fn set_integer<M: Model>(
             vr,
             nvr,
             value,
+            f64::from,
+            |vals| vals.integers.len(),
             |v, x| match &v.kind {
                 VarKind::Integer { min, max, .. } => {
                     range_check(v, f64::from(x), min.map(f64::from), max.map(f64::from))
@@ -198,6 +237,8 @@ pub unsafe extern "C" fn set_boolean<M: Model>(
             vr,
             nvr,
             value,
+            |_| 0.0,
+            |vals| vals.booleans.len(),
             |_, _| Ok(None),
             |vals, r, x| match vals.booleans.get_mut(r as usize) {
                 Some(s) => {
