@@ -121,6 +121,7 @@ pub fn poisoned<M: Model>(
 /// # Safety
 /// `c` is null or a pointer returned by `fmi2Instantiate` of the same model type `M` and not
 /// yet freed, not used concurrently (FMI 2.0 forbids concurrent calls on one instance).
+#[inline]
 pub unsafe fn guard<M: Model>(
     c: fmi2Component,
     f: Func,

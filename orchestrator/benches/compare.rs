@@ -16,7 +16,11 @@
 //!   outputs in place of the sensor and predictor (the twelve instances of `oracle.ssd`:
 //!   barge, nine cylinders, slings, wreck), 5 ms, `--salvage-stop` seconds, no observer, in
 //!   sahc-master (Jacobi, libcosim's algorithm, and Gauss–Seidel) and in libcosim. Needs the
-//!   packaged FMUs (`--fmu-dir`, default `$CARGO_TARGET_DIR/fmu`, else `target/fmu`).
+//!   packaged FMUs (`--fmu-dir`, default `$CARGO_TARGET_DIR/fmu`, else `target/fmu`). For
+//!   sahc-master it also gives the master's part of a base step: the step less the time
+//!   inside `fmi2DoStep` (every call timed, `--step-timing every`), i.e. the exchange with the
+//!   FMUs' `fmi2SetReal` / `fmi2GetReal`, the loop itself and the clock reads of the timing,
+//!   whose cost is printed beside it; the whole step is timed with those reads in it.
 //! * OMSimulator when its Python package (`OMSimPython`) imports in `--python`; otherwise a
 //!   line says it was not run.
 //!
@@ -272,25 +276,51 @@ fn salvage_osp(dir: &Path, fmu_dir: &Path) -> Option<PathBuf> {
     Some(p)
 }
 
-/// Seconds per base step of the salvage system through the master.
-fn salvage_master(osp: &Path, steps: u64, kind: AlgorithmKind) -> f64 {
+/// Seconds per base step of the salvage system through the master: the whole step, and the
+/// master's part of it (the step less the time inside `fmi2DoStep`, every call timed; the
+/// clock reads around the calls count to the master's part).
+fn salvage_master(osp: &Path, steps: u64, kind: AlgorithmKind) -> (f64, f64) {
     let sys = orchestrator::system::load(osp).expect("load the salvage OSP file");
     let slaves = orchestrator::run::instantiate(&sys).expect("instantiate");
     let mut o = RunOptions::new(osp, osp.with_extension("csv"));
     o.record = Some(vec![]);
     o.algorithm = Some(kind);
-    o.step_timing = StepTiming::Off;
+    o.step_timing = StepTiming::Every;
     let h = sys.base_step.unwrap_or(0.005);
     o.stop = Some(h * (steps + steps / 10 + 1) as f64);
     let (mut e, _) = orchestrator::run::build(&sys, slaves, &o).expect("build");
     e.run_until(steps / 10, &mut [], None, &mut |_| {})
         .expect("warm-up");
+    let before: f64 = step_ns(&e);
     let t0 = Instant::now();
     e.run_until(steps / 10 + steps, &mut [], None, &mut |_| {})
         .expect("run");
     let dt = t0.elapsed().as_secs_f64();
+    let in_steps = (step_ns(&e) - before) * 1e-9;
     let _ = e.terminate();
-    dt / steps as f64
+    (dt / steps as f64, (dt - in_steps) / steps as f64)
+}
+
+/// Seconds of the clock around one timed `do_step`: two `Instant::now()` and the difference.
+fn clock_pair_seconds() -> f64 {
+    let n = 200_000u32;
+    let t0 = Instant::now();
+    let mut sum = 0u128;
+    for _ in 0..n {
+        let a = Instant::now();
+        sum += std::hint::black_box(a).elapsed().as_nanos();
+    }
+    std::hint::black_box(sum);
+    t0.elapsed().as_secs_f64() / n as f64
+}
+
+/// Estimated time inside `fmi2DoStep` so far, all instances [ns].
+fn step_ns(e: &Execution) -> f64 {
+    e.algorithm()
+        .stats()
+        .iter()
+        .map(|s| s.estimated_total_ns())
+        .sum()
 }
 
 /// Seconds per step reported by the libcosim script, `None` (with a note) if it failed.
@@ -419,6 +449,7 @@ fn main() {
         &mut Series::default(),
         &mut Series::default(),
     );
+    let (m_ja, m_gs) = (&mut Series::default(), &mut Series::default());
     for r in 0..rounds {
         eprintln!("round {}/{rounds} (load {})", r + 1, load_average());
         c_gs.push(Some(chain.master(AlgorithmKind::GaussSeidel)));
@@ -436,16 +467,12 @@ fn main() {
             c_lc.push(libcosim(py, &a, chain_steps));
         }
         if let Some(osp) = &osp {
-            s_ja.push(Some(salvage_master(
-                osp,
-                salvage_steps,
-                AlgorithmKind::Jacobi,
-            )));
-            s_gs.push(Some(salvage_master(
-                osp,
-                salvage_steps,
-                AlgorithmKind::GaussSeidel,
-            )));
+            let (wall, master) = salvage_master(osp, salvage_steps, AlgorithmKind::Jacobi);
+            s_ja.push(Some(wall));
+            m_ja.push(Some(master));
+            let (wall, master) = salvage_master(osp, salvage_steps, AlgorithmKind::GaussSeidel);
+            s_gs.push(Some(wall));
+            m_gs.push(Some(master));
             if let Some(py) = &python {
                 let a: Vec<String> = vec![
                     "system".into(),
@@ -517,6 +544,13 @@ fn main() {
             "  sahc-master / libcosim: {} (Jacobi), {} (Gauss-Seidel)",
             ratio(s_ja, s_lc),
             ratio(s_gs, s_lc)
+        );
+        println!("  master's part (the step less the time in fmi2DoStep, every call timed):");
+        println!("    Jacobi                         {}", us(m_ja));
+        println!("    Gauss-Seidel                   {}", us(m_gs));
+        println!(
+            "    (of which the clock reads of the timing, 12 per base step: {:.3} µs)",
+            12.0 * clock_pair_seconds() * 1e6
         );
     }
     match oms {

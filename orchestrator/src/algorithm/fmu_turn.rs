@@ -31,7 +31,7 @@ impl FixedStepAlgorithm {
     /// FMU instance `i`'s turn from `t` by `h` (macro step `n`): what `turn` says, in the
     /// order set inputs (the plain exchange), step, read outputs.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub(super) fn fmu_turn(
         &mut self,
         f: &mut FmuSlave,
@@ -54,7 +54,7 @@ impl FixedStepAlgorithm {
     }
 
     /// Set the inputs of FMU instance `i` from the buffers (the plain exchange).
-    #[inline]
+    #[inline(always)]
     pub(super) fn set_inputs_fmu(
         &mut self,
         f: &mut FmuSlave,
@@ -76,7 +76,7 @@ impl FixedStepAlgorithm {
     }
 
     /// Read the outputs of FMU instance `i` into the buffers.
-    #[inline]
+    #[inline(always)]
     pub(super) fn get_outputs_fmu(
         &mut self,
         f: &mut FmuSlave,
@@ -101,7 +101,7 @@ impl FixedStepAlgorithm {
     }
 
     /// `do_step` of FMU instance `i`, counted and timed as [`step_of`](Self::step_of).
-    #[inline]
+    #[inline(always)]
     pub(super) fn step_fmu(
         &mut self,
         f: &mut FmuSlave,
