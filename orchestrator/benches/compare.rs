@@ -18,9 +18,9 @@
 //!   sahc-master (Jacobi, libcosim's algorithm, and Gauss–Seidel) and in libcosim. Needs the
 //!   packaged FMUs (`--fmu-dir`, default `$CARGO_TARGET_DIR/fmu`, else `target/fmu`). For
 //!   sahc-master it also gives the master's part of a base step: the step less the time
-//!   inside `fmi2DoStep` (every call timed, `--step-timing every`), i.e. the exchange with the
-//!   FMUs' `fmi2SetReal` / `fmi2GetReal`, the loop itself and the clock reads of the timing,
-//!   whose cost is printed beside it; the whole step is timed with those reads in it.
+//!   inside `fmi2DoStep`, from a second run with every call timed (`--step-timing every`)
+//!   less half the time the timing adds to the run: the exchange with the FMUs'
+//!   `fmi2SetReal` / `fmi2GetReal` and the loop itself.
 //! * OMSimulator when its Python package (`OMSimPython`) imports in `--python`; otherwise a
 //!   line says it was not run.
 //!
@@ -276,16 +276,26 @@ fn salvage_osp(dir: &Path, fmu_dir: &Path) -> Option<PathBuf> {
     Some(p)
 }
 
-/// Seconds per base step of the salvage system through the master: the whole step, and the
-/// master's part of it (the step less the time inside `fmi2DoStep`, every call timed; the
-/// clock reads around the calls count to the master's part).
+/// Seconds per base step of the salvage system through the master (no step timing), and
+/// the master's part of it: the same run with every `fmi2DoStep` timed, less the time inside
+/// those calls and less half the cost the timing adds (about one of the two clock reads
+/// around a call falls inside the timed interval, the other outside).
 fn salvage_master(osp: &Path, steps: u64, kind: AlgorithmKind) -> (f64, f64) {
+    let (wall, _) = salvage_run(osp, steps, kind, StepTiming::Off);
+    let (timed_wall, in_steps) = salvage_run(osp, steps, kind, StepTiming::Every);
+    let clock = (timed_wall - wall).max(0.0);
+    (wall, timed_wall - in_steps - 0.5 * clock)
+}
+
+/// One salvage run through the master: seconds per base step, and of them inside
+/// `fmi2DoStep` (as the step statistics give it; 0 without timing).
+fn salvage_run(osp: &Path, steps: u64, kind: AlgorithmKind, timing: StepTiming) -> (f64, f64) {
     let sys = orchestrator::system::load(osp).expect("load the salvage OSP file");
     let slaves = orchestrator::run::instantiate(&sys).expect("instantiate");
     let mut o = RunOptions::new(osp, osp.with_extension("csv"));
     o.record = Some(vec![]);
     o.algorithm = Some(kind);
-    o.step_timing = StepTiming::Every;
+    o.step_timing = timing;
     let h = sys.base_step.unwrap_or(0.005);
     o.stop = Some(h * (steps + steps / 10 + 1) as f64);
     let (mut e, _) = orchestrator::run::build(&sys, slaves, &o).expect("build");
@@ -298,20 +308,7 @@ fn salvage_master(osp: &Path, steps: u64, kind: AlgorithmKind) -> (f64, f64) {
     let dt = t0.elapsed().as_secs_f64();
     let in_steps = (step_ns(&e) - before) * 1e-9;
     let _ = e.terminate();
-    (dt / steps as f64, (dt - in_steps) / steps as f64)
-}
-
-/// Seconds of the clock around one timed `do_step`: two `Instant::now()` and the difference.
-fn clock_pair_seconds() -> f64 {
-    let n = 200_000u32;
-    let t0 = Instant::now();
-    let mut sum = 0u128;
-    for _ in 0..n {
-        let a = Instant::now();
-        sum += std::hint::black_box(a).elapsed().as_nanos();
-    }
-    std::hint::black_box(sum);
-    t0.elapsed().as_secs_f64() / n as f64
+    (dt / steps as f64, in_steps / steps as f64)
 }
 
 /// Estimated time inside `fmi2DoStep` so far, all instances [ns].
@@ -545,13 +542,11 @@ fn main() {
             ratio(s_ja, s_lc),
             ratio(s_gs, s_lc)
         );
-        println!("  master's part (the step less the time in fmi2DoStep, every call timed):");
+        println!(
+            "  master's part (the step less the time in fmi2DoStep, from a run with every call timed):"
+        );
         println!("    Jacobi                         {}", us(m_ja));
         println!("    Gauss-Seidel                   {}", us(m_gs));
-        println!(
-            "    (of which the clock reads of the timing, 12 per base step: {:.3} µs)",
-            12.0 * clock_pair_seconds() * 1e6
-        );
     }
     match oms {
         Some(true) => {
