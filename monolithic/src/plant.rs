@@ -268,12 +268,26 @@ impl Plant {
         Ok(())
     }
 
-    /// One RK4 step of the joint state from `t`, with the SAHC policy after it (Locked
-    /// cylinders stay, active ones are clamped).
+    /// One step of the joint state from `t` ([`policy::rk4_splits`] RK4 steps), with the SAHC
+    /// policy after it (Locked cylinders stay, active ones are clamped).
     fn step(&self, t: f64, y: &Joint, xv: &[f64; N]) -> Result<Joint, MonolithicError> {
-        let mut ny = try_rk4(t, y, self.dt_s, Rk4Sum::InOrder, |ts, st: &Joint| {
-            self.deriv(ts, st, xv)
-        })?;
+        // The step is cut into equal RK4 steps as the FMU cuts its sub-step, by the most any
+        // cylinder needs (1 unless a chamber is nearly empty with the valve wide open).
+        let splits = (self.sahc.iter().zip(&y.s).zip(xv))
+            .map(|((c, s), &v)| {
+                let gain = policy::orifice_pole_gain(&c.params);
+                policy::rk4_splits(&c.params, gain, s.x_m, v, self.dt_s)
+            })
+            .max()
+            .unwrap_or(1);
+        let h = self.dt_s / f64::from(splits);
+        let mut ny = *y;
+        for k in 0..splits {
+            let tk = t + f64::from(k) * h;
+            ny = try_rk4(tk, &ny, h, Rk4Sum::InOrder, |ts, st: &Joint| {
+                self.deriv(ts, st, xv)
+            })?;
+        }
         for (i, c) in self.sahc.iter().enumerate() {
             ny.s[i] = if policy::integrates(c.params.mode) {
                 policy::clamp_after_step(&c.params, ny.s[i])
