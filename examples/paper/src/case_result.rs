@@ -49,6 +49,16 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
+    /// Whether the case failed: an error, other than a refusal the case expects.
+    pub fn failed_unexpectedly(&self) -> bool {
+        self.error.is_some() && !self.spec.refusal_expected
+    }
+
+    /// Whether the predictor refused the case's chain, as the case expects.
+    pub fn refused_as_expected(&self) -> bool {
+        self.error.is_some() && self.spec.refusal_expected
+    }
+
     /// The result of a case that ran: the observer's metrics and kept series.
     pub fn ran(
         spec: &CaseSpec,

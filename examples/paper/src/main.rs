@@ -32,11 +32,13 @@ struct Cli {
     /// Seeds per sea state with `--all-seas` (1, 2, ... N).
     #[arg(long, default_value_t = 1)]
     seeds: i64,
-    /// Analysed length of the headline cases (Figs. 13, 15, swap) [s] (the paper: 2000).
-    #[arg(long, default_value_t = 600.0)]
+    /// Analysed length of the headline cases (Figs. 13, 15, swap) [s]: the paper's 2000 s;
+    /// shorter for a quicker look.
+    #[arg(long, default_value_t = 2000.0)]
     headline: f64,
-    /// Analysed length of the sweep cases (Fig. 12, horizon sweeps, estimators, seas) [s].
-    #[arg(long, default_value_t = 200.0)]
+    /// Analysed length of the sweep cases (Fig. 12, horizon sweeps, estimators, seas) [s]: the
+    /// paper's 2000 s.
+    #[arg(long, default_value_t = 2000.0)]
     sweep: f64,
     /// Warm-up before the statistics [s].
     #[arg(long, default_value_t = 50.0)]
@@ -103,9 +105,11 @@ fn main() -> Result<()> {
     results.extend(beyond(&cli, &plan, &systems, &results, threads)?);
     let wall = t0.elapsed().as_secs_f64();
     paper::report::write_all(&cli.out, &plan, &results, &systems, wall, threads)?;
-    let failed = results.iter().filter(|r| r.error.is_some()).count();
+    let failed = results.iter().filter(|r| r.failed_unexpectedly()).count();
+    let refused = results.iter().filter(|r| r.refused_as_expected()).count();
     eprintln!(
-        "paper: {} cases, {failed} failed, {wall:.1} s wall; see {}/report.md",
+        "paper: {} cases, {failed} failed, {refused} refused by their predictor as planned, \
+         {wall:.1} s wall; see {}/report.md",
         results.len(),
         cli.out.display()
     );

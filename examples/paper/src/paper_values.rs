@@ -57,3 +57,7 @@ pub mod cross_checks {
         }
     }
 }
+
+/// Length of the paper's records and runs [s] (Sect. 3: "2000 s of time-series data for the
+/// barge's heave and pitch motions" for each sea condition).
+pub const ANALYSED_S: f64 = 2000.0;

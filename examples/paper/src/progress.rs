@@ -61,7 +61,14 @@ impl Progress {
         let status = match (&r.error, &r.terminated_by_model) {
             (None, None) => format!("{name} ({:.1} s)", r.wall_s),
             (None, Some(t)) => format!("{name} ({:.1} s, terminated by the model: {t})", r.wall_s),
-            (Some(e), _) => format!("{name} FAILED: {}", e.chars().take(120).collect::<String>()),
+            (Some(e), _) => {
+                let word = if r.refused_as_expected() {
+                    "refused as planned"
+                } else {
+                    "FAILED"
+                };
+                format!("{name} {word}: {}", e.chars().take(120).collect::<String>())
+            }
         };
         self.bar
             .set_message(format!("{k}/{} cases; last {status}", self.cases));
@@ -74,7 +81,7 @@ impl Progress {
                 done_s,
                 self.total
             );
-        } else if r.error.is_some() {
+        } else if r.failed_unexpectedly() {
             self.bar.println(format!("case {status}"));
         }
     }

@@ -26,6 +26,9 @@ pub struct CaseSpec {
     pub warmup_s: f64,
     /// Keep the 0.1 s series (time-series plots, prediction errors).
     pub keep_series: bool,
+    /// The predictor declares no model for the case's input chain, so its refusal at
+    /// initialization is the expected outcome (reported as refused, not as failed).
+    pub refusal_expected: bool,
 }
 
 impl CaseSpec {
@@ -50,6 +53,7 @@ impl CaseSpec {
             stop_s: if long { d.headline_s } else { d.sweep_s } + d.warmup_s,
             warmup_s: d.warmup_s,
             keep_series: long,
+            refusal_expected: variant.refuses_noisy_chain(),
         }
     }
     pub(super) fn set(mut self, k: &str, v: impl ToString) -> CaseSpec {
@@ -63,11 +67,12 @@ impl CaseSpec {
     /// Relative cost, in full-system simulated seconds (progress and scheduling): a
     /// prediction-only system steps two FMUs at 0.1 s instead of fourteen at 0.005 s.
     pub fn cost(&self) -> f64 {
-        // measured: the windowed LSTM costs ≈ 2.3 ms per prediction (10 per simulated s)
+        // measured at 2000 s: a case with the windowed LSTM in the loop takes ≈ 8 times an
+        // oracle case (10 predictions per simulated s), an LSTM prediction-only case ≈ 6 times
         let f = match self.variant {
             Variant::PredAr | Variant::PredWiener => 0.02,
-            Variant::PredLstm => 2.5,
-            Variant::Noisy | Variant::NoiseFree => 3.5,
+            Variant::PredLstm => 6.0,
+            Variant::Noisy | Variant::NoiseFree => 8.0,
             _ => 1.0,
         };
         self.stop_s * f
@@ -89,7 +94,7 @@ impl CaseSpec {
 /// Durations of the cases.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Durations {
-    /// Analysed length of the headline cases (Figs. 13, 15) [s] (the paper: 2000 s).
+    /// Analysed length of the headline cases (Figs. 13, 15) [s] (the paper's: 2000 s).
     pub headline_s: f64,
     /// Analysed length of the sweep cases [s].
     pub sweep_s: f64,
@@ -131,7 +136,7 @@ pub struct Plan {
 
 impl Plan {
     /// The default plan: leads −2 … 2 s by 0.1 s; horizons as listed (fewer for the LSTM,
-    /// whose windowed forward pass makes a case about 3.5 times as costly).
+    /// whose windowed forward pass makes a case about 8 times as costly).
     pub fn default_with(durations: Durations) -> Plan {
         Plan {
             durations,
@@ -156,7 +161,8 @@ impl Plan {
 /// estimator's output is a motion estimate, neither noisy samples nor the Eq. 21 low-pass, so
 /// the predictor's chain is declared clean (the contract has no term for an estimator's
 /// residual error; what it leaves shows in the case's result).
-pub(super) fn estimator_chain(c: CaseSpec) -> CaseSpec {
+pub(super) fn estimator_chain(mut c: CaseSpec) -> CaseSpec {
+    c.refusal_expected = false;
     c.set("predictor.noise_heave", 0.0)
         .set("predictor.noise_pitch", 0.0)
         .set("predictor.input_filter", 0)

@@ -82,6 +82,12 @@ impl Variant {
             Variant::PredWiener => "pred_wiener",
         }
     }
+    /// Does its predictor refuse the sensor's noisy chain? `predictor_ar` ships clean-input
+    /// coefficients only and, by the predictor contract, refuses noisy inputs at
+    /// initialization instead of predicting from them in silence.
+    pub fn refuses_noisy_chain(self) -> bool {
+        self == Variant::NoisyAr
+    }
     /// Does the system have a `predictor` instance?
     pub fn has_predictor(self) -> bool {
         !matches!(self, Variant::Oracle | Variant::NoPredictionNoisy)

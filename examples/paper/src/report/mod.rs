@@ -128,11 +128,7 @@ fn header(
     );
     let _ = writeln!(md, "Every case ran through the Rust master (`orchestrator`) on a salvage `.ssp` archive packed from `examples/salvage/*.ssd` and the packaged FMUs (`systems/`). The case list is also a master sweep file, `sweep.toml`: `sahc-master sweep sweep.toml --threads 2` re-runs it and records CSVs. Numbers marked *paper* are constants copied from the paper; all others come from these runs.\n");
     let _ = writeln!(md, "- Wall time of this run: **{wall_s:.1} s** on {threads} thread(s); {} cases, {:.0} simulated s.", results.len(), results.iter().map(|r| r.spec.stop_s).sum::<f64>());
-    let _ = writeln!(
-        md,
-        "- Sea: Fig. 4 preset 5 (Hs 3 m, Tp 12 s, JONSWAP γ 3.3), the barge FMU's default seed. Headline cases (Figs. 13, 15, swap): {:.0} s analysed after {:.0} s warm-up (the paper: 2000 s). Sweep cases (Fig. 12, prediction-time sweeps, estimator, beyond, prediction-only Figs. 9/11, sea states): **shortened** to {:.0} s after the same warm-up to fit the time budget; all cases of one figure use the same sea record, so their differences are not sampling noise, but a sweep case's STD differs from the headline case's at the same setting (a shorter window of the same record).",
-        plan.durations.headline_s, plan.durations.warmup_s, plan.durations.sweep_s
-    );
+    let _ = writeln!(md, "{}", lengths_line(plan));
     let _ = writeln!(md, "- STD = population standard deviation over the analysed window. Reductions are `100·(STD/STD_ref − 1)`; negative = smaller motion.");
     if !systems.missing.is_empty() {
         let _ = writeln!(md, "- **Systems not available** (their cases failed):");
@@ -140,11 +136,12 @@ fn header(
             let _ = writeln!(md, "  - `{}`: {}", v.ssd(), why.replace('\n', " "));
         }
     }
-    let failed: Vec<&str> = results
-        .iter()
-        .filter(|r| r.error.is_some())
-        .map(|r| r.spec.name.as_str())
-        .collect();
+    let names = |keep: fn(&CaseResult) -> bool| -> Vec<&str> {
+        (results.iter().filter(|r| keep(r)))
+            .map(|r| r.spec.name.as_str())
+            .collect()
+    };
+    let failed = names(CaseResult::failed_unexpectedly);
     if !failed.is_empty() {
         let _ = writeln!(
             md,
@@ -153,6 +150,43 @@ fn header(
             failed.join(", ")
         );
     }
+    let refused = names(CaseResult::refused_as_expected);
+    if !refused.is_empty() {
+        let _ = writeln!(
+            md,
+            "- {} case(s) refused at initialization by their predictor, as planned (it declares no \
+             model for the noisy chain): {}",
+            refused.len(),
+            refused.join(", ")
+        );
+    }
+}
+
+/// The sea and the analysed lengths, with any shortening against the paper's 2000 s said.
+fn lengths_line(plan: &Plan) -> String {
+    let d = &plan.durations;
+    let mut line = format!(
+        "- Sea: Fig. 4 preset 5 (Hs 3 m, Tp 12 s, JONSWAP γ 3.3), the barge FMU's default seed. \
+         Headline cases (Figs. 13, 15, swap): {:.0} s analysed after {:.0} s warm-up. Sweep cases \
+         (Fig. 12, prediction-time sweeps, estimator, beyond, prediction-only Figs. 9/11, sea \
+         states): {:.0} s after the same warm-up. All cases of one figure use the same sea \
+         record, so their differences are not sampling noise.",
+        d.headline_s, d.warmup_s, d.sweep_s
+    );
+    let paper_s = crate::paper_values::ANALYSED_S;
+    if d.headline_s < paper_s || d.sweep_s < paper_s {
+        let _ = write!(
+            line,
+            " **Shortened** against the paper's {paper_s:.0} s: a shorter window of the same \
+             record, so a case's STD differs from the paper-length one."
+        );
+    } else {
+        let _ = write!(
+            line,
+            " The paper's length ({paper_s:.0} s), no case shortened."
+        );
+    }
+    line
 }
 
 /// "Ours against the paper".
@@ -186,4 +220,29 @@ fn closing(md: &mut String, idx: &Index, results: &[CaseResult]) {
         .map(|r| r.spec.name.as_str())
         .collect();
     table::std_table(md, idx, &all);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::Durations;
+
+    fn plan(headline_s: f64, sweep_s: f64) -> Plan {
+        Plan::default_with(Durations {
+            headline_s,
+            sweep_s,
+            warmup_s: 50.0,
+        })
+    }
+
+    #[test]
+    fn lengths_line_says_shortened_only_below_the_papers_length() {
+        let full = lengths_line(&plan(2000.0, 2000.0));
+        assert!(full.contains("no case shortened"), "{full}");
+        assert!(!full.contains("Shortened"), "{full}");
+        for (h, s) in [(600.0, 2000.0), (2000.0, 200.0)] {
+            let short = lengths_line(&plan(h, s));
+            assert!(short.contains("**Shortened**"), "{short}");
+        }
+    }
 }

@@ -100,7 +100,12 @@ pub fn std_table(md: &mut String, idx: &Index, names: &[&str]) {
                     .chars()
                     .take(200)
                     .collect();
-                let _ = writeln!(md, "| {} | failed: {why} |||||||||||", r.spec.label);
+                let word = if r.refused_as_expected() {
+                    "refused as planned"
+                } else {
+                    "failed"
+                };
+                let _ = writeln!(md, "| {} | {word}: {why} |||||||||||", r.spec.label);
             }
         }
     }
