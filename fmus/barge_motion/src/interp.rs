@@ -6,6 +6,10 @@
 //! * [`catmull_rom_slopes`]: node slopes for data without derivatives (replayed CSV), the
 //!   second-order three-point formula on a non-uniform grid, one-sided at the ends.
 
+// Indexing here is in bounds by construction: the slope loops index t, y and the result below
+// n = min(t.len(), y.len()); the periodic evaluation uses checked `get`.
+#![allow(clippy::indexing_slicing)]
+
 /// Cubic Hermite interpolation on [t0, t0 + h] at s = (t − t0)/h ∈ [0, 1]: value and derivative.
 pub fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, s: f64) -> (f64, f64) {
     let s2 = s * s;

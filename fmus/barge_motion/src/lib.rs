@@ -5,6 +5,12 @@
 //! * [`replay`]: a recorded series, interpolated C1 ([`interp`]);
 //! * [`restore`]: checks on a restored FMU state.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod fmu;
 pub mod interp;

@@ -108,8 +108,8 @@ impl ReplaySeries {
         let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
         let find = |n: &str| names.iter().position(|x| *x == n);
         let mut cols = [0usize; 3];
-        for (k, n) in ["time", "heave", "pitch"].iter().enumerate() {
-            cols[k] = find(n).ok_or_else(|| {
+        for (col, n) in cols.iter_mut().zip(["time", "heave", "pitch"].iter()) {
+            *col = find(n).ok_or_else(|| {
                 ferr(
                     hl + 1,
                     n,
@@ -262,16 +262,10 @@ pub fn write_csv(series: &BargeSeries, path: impl AsRef<Path>) -> std::io::Resul
     use std::io::Write;
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(out, "time,heave,pitch,wave")?;
-    for i in 0..series.len() {
+    let motion = series.heave_m.iter().zip(&series.pitch_rad);
+    for (i, (heave, pitch)) in motion.enumerate() {
         let w = series.wave_m.get(i).copied().unwrap_or(0.0);
-        writeln!(
-            out,
-            "{},{},{},{}",
-            series.time(i),
-            series.heave_m[i],
-            series.pitch_rad[i],
-            w
-        )?;
+        writeln!(out, "{},{heave},{pitch},{w}", series.time(i))?;
     }
     out.flush()
 }

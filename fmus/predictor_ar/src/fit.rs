@@ -1,5 +1,8 @@
 //! Least-squares fit of an AR(p) model and its iterated multi-step prediction.
 
+// Indexing here is in bounds by construction: least-squares fit over lag matrices of sizes set by the order and record length checked at entry.
+#![allow(clippy::indexing_slicing)]
+
 use nalgebra::{DMatrix, DVector};
 
 /// Fit x(t_n) ≈ Σ_{k=1..p} a_k x(t_{n−k}) by least squares over all `series` (each used from

@@ -13,6 +13,12 @@
 //! Coefficients: `resources/ar_coefficients.json`, written by
 //! `cargo run -p lstm_train --release -- fit-ar` (see `fmus/PREDICTORS.md`).
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod coefficients;
 pub mod fit;
@@ -39,10 +45,11 @@ impl Ar {
         let n = window.len();
         let mut out = [0.0; 2];
         let mut buf = Vec::with_capacity(n);
-        for (c, coef) in [&self.coef.heave, &self.coef.pitch].into_iter().enumerate() {
+        let channels = [&self.coef.heave, &self.coef.pitch];
+        for (c, (coef, o)) in channels.into_iter().zip(&mut out).enumerate() {
             buf.clear();
-            buf.extend(window.iter().map(|s| s[c]));
-            out[c] = predict_at(coef, &buf, horizon_s, self.coef.dt_s);
+            buf.extend(window.iter().filter_map(|s| s.get(c)));
+            *o = predict_at(coef, &buf, horizon_s, self.coef.dt_s);
         }
         out
     }

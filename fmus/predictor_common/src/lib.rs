@@ -29,6 +29,12 @@
 //! `depends_on(&[])` (no direct feedthrough), and the master may step the predictor before its
 //! input producers.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod contract;
 pub mod history;

@@ -11,6 +11,9 @@
 //!   b0 = b2 = (1 + K²) n,  b1 = a1 = 2 (K² − 1) n,  a2 = (1 − K/Q + K²) n,
 //!   y_k = b0 x_k + b1 x_{k−1} + b2 x_{k−2} − a1 y_{k−1} − a2 y_{k−2}.
 
+// Indexing here is in bounds by construction: the notch's per-channel state ([[f64; 4]; 2]) and coefficients ([f64; 3]) indexed by the channel loop and constants.
+#![allow(clippy::indexing_slicing)]
+
 use serde::{Deserialize, Serialize};
 
 /// A two-channel causal notch; `None` state until the first sample (which it starts from in

@@ -1,6 +1,9 @@
 //! The contract test every predictor FMU runs (`predictor_common::testing::check_contract`).
 //! Test support only: it asserts (panics) on a violation, and is never reachable from the ABI.
 
+// Test support, not called from the FMI functions: a panic here is a failing test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
+
 use crate::contract::{vr, InputChain, Predictor, PredictorFmu};
 use fmi2_export::{InstantiateContext, Model, ModelError, NoLog, Values};
 use modeldesc::{Causality, VarKind};

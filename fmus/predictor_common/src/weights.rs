@@ -6,6 +6,9 @@
 //! Tensors may be F32 or F16 (widened exactly, via the `half` crate); values are returned as
 //! f32.
 
+// Indexing here is in bounds by construction: byte chunks of exact width (chunks_exact) and set indices returned by the selection over the same list.
+#![allow(clippy::indexing_slicing)]
+
 use safetensors::{Dtype, SafeTensors};
 use std::collections::HashMap;
 use std::path::Path;

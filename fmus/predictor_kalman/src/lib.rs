@@ -4,6 +4,12 @@
 //! posterior state propagated by `horizon` in closed form, C e^{A·horizon} ŝ. Equations,
 //! parameters and accuracy in README.md; the model in [`model`].
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod model;
 
@@ -229,7 +235,7 @@ impl Predictor for Kalman {
             // The new model's state: re-run the filter over the recent input.
             let rerun = ((RERUN_S / self.dt_s).round() as usize).min(window.len());
             if let Some(f) = self.filter.as_mut() {
-                for s in &window[window.len() - rerun..] {
+                for s in window.iter().skip(window.len() - rerun) {
                     self.last = f.update(*s);
                 }
             }

@@ -10,6 +10,9 @@
 //! sensor's timing: the value at t_k holds measurements up to k − 1), or u_k = x_k + n_k without
 //! it; n white with the contract's std.
 
+// Indexing here is in bounds by construction: matrix kernels over the state dimension n fixed when the model is built; every index is below n by the loop bounds.
+#![allow(clippy::indexing_slicing)]
+
 use nalgebra::DMatrix;
 use predictor_common::InputChain;
 use predictor_wiener::ResponseSpectrum;

@@ -17,6 +17,12 @@
 //! fit-lstm` or `train` (see `fmus/PREDICTORS.md`); read with the `safetensors` crate, forward
 //! pass in [`net`] (no ML framework in the FMU).
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod net;
 pub mod restore;

@@ -204,8 +204,7 @@ impl LstmNet {
     /// The newest `window` samples of `samples` (SI, oldest first), divided by `scale`.
     pub(crate) fn normalised_window(&self, samples: &[[f64; 2]]) -> Vec<[f64; 2]> {
         let start = samples.len().saturating_sub(self.window);
-        samples[start..]
-            .iter()
+        (samples.iter().skip(start))
             .map(|s| [s[0] / self.scale[0], s[1] / self.scale[1]])
             .collect()
     }

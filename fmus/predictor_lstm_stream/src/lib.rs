@@ -21,6 +21,12 @@
 //! 2 of the fitted one or another ωn is refused at `fmi2ExitInitializationMode`, naming the
 //! parameter (`predictor_common::weights::select_set`). No extra parameters.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod net;
 pub mod restore;
@@ -59,9 +65,13 @@ impl LstmStream {
     /// Load from a weights file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ModelError> {
         let (chain, net) = read_set(path)?;
-        let mut p = Self::new(Arc::new(net));
-        p.sets[0].0 = chain;
-        Ok(p)
+        let net = Arc::new(net);
+        let state = LstmState::zeros(net.hidden);
+        Ok(LstmStream {
+            sets: vec![(chain, net.clone())],
+            net,
+            state,
+        })
     }
 
     /// A predictor at h = c = 0.

@@ -13,6 +13,9 @@
 //! (no sea has energy there) the estimate is 0. The bin densities are interpolated linearly onto
 //! the fine quadrature grid of [`crate::D_OMEGA`] so the covariances are smooth in the lag.
 
+// Indexing here is in bounds by construction: Welch segments and spectral bins indexed below the segment length and bin count computed just before.
+#![allow(clippy::indexing_slicing)]
+
 use crate::{ChainModel, ResponseSpectrum, D_OMEGA};
 use predictor_common::InputChain;
 

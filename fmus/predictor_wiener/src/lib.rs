@@ -39,7 +39,14 @@
 //!
 //! **Shaping** (`notch_omega` > 0, `notch_q`): a causal notch on the prediction
 //! (`predictor_common::shaping`), for the salvage loop (`fmus/PREDICTORS.md`).
+
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 use fmi2_export::table::Var;
 use fmi2_export::{InstantiateContext, ModelError};
@@ -69,6 +76,9 @@ pub struct ResponseSpectrum {
     prod: [Vec<(f64, f64)>; 3],
 }
 
+// Channel indices a, b < 2 into the three spectral products and frequency bins k below the
+// grid length: in bounds by construction.
+#[allow(clippy::indexing_slicing)]
 impl ResponseSpectrum {
     /// The response spectra of `sea` through `rao`.
     pub fn new(sea: &SeaState, rao: &RaoTable) -> Self {
@@ -220,6 +230,9 @@ pub fn wiener_weights(
 ///
 ///   C_{u_a u_b}(m) = Σ Re(S_ab |G|² e^{−iωmΔ}) + δ_ab σ_a² Σ_j f_j f_{j+|m|},
 ///   E[x_y(t+h) u_a(t)] = Σ Re(S_ya conj(G) e^{−iωh}),   G(ω) = Σ_j f_j e^{iωjΔ}.
+// The normal equations are sized 2n from the window length n set just above; every index is
+// below 2n or the filter-tap count.
+#[allow(clippy::indexing_slicing)]
 pub fn wiener_weights_chain(
     rs: &ResponseSpectrum,
     chain: &InputChain,
@@ -317,6 +330,8 @@ pub fn wiener_weights_chain(
     })
 }
 
+// `w` holds 2n weights per output and `take(n)` keeps i below n.
+#[allow(clippy::indexing_slicing)]
 impl WienerWeights {
     /// Apply to a window (oldest first; only the newest `n` samples are used).
     pub fn apply(&self, window: &[[f64; 2]]) -> [f64; 2] {

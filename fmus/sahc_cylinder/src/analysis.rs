@@ -1,6 +1,10 @@
 //! Small analysis helpers used by the tests and examples: a lifter driven through one sling to a
 //! fixed (or given) wreck point, and a least-squares sine fit for lag measurement.
 
+// Helpers for tests and examples, not called from the FMI functions; their indices run over
+// the series they were given.
+#![allow(clippy::indexing_slicing)]
+
 use crate::controller::PidParams;
 use crate::fmu::SahcCylinder;
 use crate::physics::Params;

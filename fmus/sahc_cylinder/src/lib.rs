@@ -12,6 +12,12 @@
 //! the wreck under one integrator without going through FMI. See README.md for every parameter,
 //! its source and the choices where the paper is silent.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod analysis;
 pub mod controller;

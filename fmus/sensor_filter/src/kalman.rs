@@ -19,6 +19,9 @@
 //! is time-varying (P starts at P∞, the prior) and converges to the steady-state gain within a
 //! few wave periods. Between samples the output is the model prediction H e^{A τ} x̂⁺.
 
+// Indexing here is in bounds by construction: fixed-size state-space arrays ([f64; N], [[f64; N]; N]) indexed by loop counters below N.
+#![allow(clippy::indexing_slicing)]
+
 use serde::{Deserialize, Serialize};
 
 /// Number of oscillator modes.

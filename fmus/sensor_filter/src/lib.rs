@@ -7,6 +7,12 @@
 //!
 //! See README.md for the equations, parameters, choices and the measured delays.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod fmu;
 pub mod kalman;

@@ -13,6 +13,9 @@
 //! at t_k + h, which for h = 5 ms is negligible next to the filter delays. Before the first
 //! sample is processed (at the first step) these outputs are 0.
 
+// Indexing here is in bounds by construction: fixed two-channel arrays ([f64; 2]) and the estimator's fixed-size state indexed by constant channel numbers.
+#![allow(clippy::indexing_slicing)]
+
 use crate::kalman::{Kalman, WaveModel};
 use crate::lowpass::LowPass;
 use crate::noise::gaussian_pair;

@@ -7,6 +7,12 @@
 //! Every output is direct feedthrough of the inputs (declared in `<ModelStructure>`); coupled by
 //! zero-order hold this FMU needs ≈ 1 ms communication steps or strong coupling (README).
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod fmu;
 pub mod physics;

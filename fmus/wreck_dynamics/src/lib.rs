@@ -4,6 +4,12 @@
 //! * [`physics`] — parameters, state, derivatives, RK4 (pure functions, usable without FMI).
 //! * [`fmu`] — the FMI variable table and `fmi2_export::Model` implementation.
 #![deny(unsafe_code)]
+// No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
+// (a module that indexes says why its indices are in bounds).
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod fmu;
 pub mod physics;

@@ -25,7 +25,6 @@ use crate::data::{self, DT_S};
 use anyhow::{Context, Result};
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
-use predictor_common::weights::TrainedNet as _;
 use predictor_lstm_stream::{LstmState, StreamNet};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -480,6 +479,7 @@ pub fn train_on(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use predictor_common::weights::TrainedNet as _;
     use std::path::PathBuf;
 
     fn shipped() -> StreamNet {

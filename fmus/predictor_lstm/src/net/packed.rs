@@ -6,6 +6,9 @@
 //! its packed weights, built once. The f64 [`LstmNet::step`] / [`LstmNet::head`] remain the
 //! reference (test `fast_forward_agrees_with_the_f64_reference` in `net.rs`).
 
+// Indexing here is in bounds by construction: packed weight blocks whose lengths are checked against hidden, fc and horizon when the set is read; the SIMD loops index inside those blocks.
+#![allow(clippy::indexing_slicing)]
+
 use super::cell_simd::cell_step;
 use super::LstmNet;
 use std::sync::Arc;
