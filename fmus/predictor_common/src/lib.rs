@@ -39,6 +39,7 @@
 pub mod contract;
 pub mod history;
 pub mod lstm_cell;
+pub mod lstm_core;
 pub mod restore;
 pub mod shaping;
 pub mod testing;

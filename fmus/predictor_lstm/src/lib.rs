@@ -249,13 +249,14 @@ mod tests {
             *v = net::f16_to_f32(net::f32_to_f16(*v * 1e-4));
         }
         let r16 = |v: f32| net::f16_to_f32(net::f32_to_f16(v));
+        let core = &mut small.core;
         for t in [
-            &mut small.w_ih,
-            &mut small.w_hh,
-            &mut small.b_ih,
-            &mut small.b_hh,
-            &mut small.fc1_w,
-            &mut small.fc1_b,
+            &mut core.w_ih,
+            &mut core.w_hh,
+            &mut core.b_ih,
+            &mut core.b_hh,
+            &mut core.fc1_w,
+            &mut core.fc1_b,
             &mut small.fc2_w,
             &mut small.fc2_b,
             &mut small.fc3_b,

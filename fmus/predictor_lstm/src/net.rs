@@ -25,7 +25,8 @@ mod packed;
 pub use packed::FastNet;
 
 use packed::Packed;
-use predictor_common::lstm_cell::{dense, LstmLayer};
+use predictor_common::lstm_cell::dense;
+pub use predictor_common::lstm_core::LstmCore;
 use predictor_common::weights::{TrainedNet, WeightsFile};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -39,25 +40,30 @@ pub const FORMAT: &str = "predictor_lstm/1";
 /// The network and its metadata.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LstmNet {
-    pub hidden: usize,
-    pub fc: usize,
+    /// The LSTM layer, `fc1` and the metadata (shared with the streaming network); its fields
+    /// read as the network's own through `Deref`.
+    pub core: LstmCore,
+    /// Input window n [samples].
     pub window: usize,
-    pub horizon_steps: usize,
-    pub dt_s: f64,
     /// Input/output divisors: heave [m], pitch [rad].
     pub scale: [f64; 2],
-    pub trained_by: String,
-    pub training: String,
-    pub w_ih: Vec<f32>,
-    pub w_hh: Vec<f32>,
-    pub b_ih: Vec<f32>,
-    pub b_hh: Vec<f32>,
-    pub fc1_w: Vec<f32>,
-    pub fc1_b: Vec<f32>,
     pub fc2_w: Vec<f32>,
     pub fc2_b: Vec<f32>,
     pub fc3_w: Vec<f32>,
     pub fc3_b: Vec<f32>,
+}
+
+impl std::ops::Deref for LstmNet {
+    type Target = LstmCore;
+    fn deref(&self) -> &LstmCore {
+        &self.core
+    }
+}
+
+impl std::ops::DerefMut for LstmNet {
+    fn deref_mut(&mut self) -> &mut LstmCore {
+        &mut self.core
+    }
 }
 
 impl TrainedNet for LstmNet {
@@ -73,34 +79,18 @@ impl TrainedNet for LstmNet {
     }
 
     fn from_weights(w: &WeightsFile) -> Result<Self, WeightsError> {
-        let dt_s = w.dt_s()?;
-        let hidden = w.size("hidden")?;
-        let fc = w.size("fc")?;
         let window = w.size("window")?;
-        let horizon_steps = w.size("horizon_steps")?;
-        let get = |name: &str, shape: &[usize]| w.tensor(name, shape);
-        let m2 = 2 * horizon_steps;
+        let core = LstmCore::read(w)?;
         let scale = w.scale()?;
-        let [w_ih, w_hh, b_ih, b_hh] = w.lstm_layer(hidden)?;
+        let (f, m2) = (core.fc, 2 * core.horizon_steps);
         Ok(LstmNet {
-            hidden,
-            fc,
             window,
-            horizon_steps,
-            dt_s,
-            scale: [scale[0] as f64, scale[1] as f64],
-            trained_by: w.text("trained_by"),
-            training: w.text("training"),
-            w_ih,
-            w_hh,
-            b_ih,
-            b_hh,
-            fc1_w: get("fc1.weight", &[fc, hidden])?,
-            fc1_b: get("fc1.bias", &[fc])?,
-            fc2_w: get("fc2.weight", &[fc, fc])?,
-            fc2_b: get("fc2.bias", &[fc])?,
-            fc3_w: get("fc3.weight", &[m2, fc])?,
-            fc3_b: get("fc3.bias", &[m2])?,
+            scale: scale.map(f64::from),
+            fc2_w: w.tensor("fc2.weight", &[f, f])?,
+            fc2_b: w.tensor("fc2.bias", &[f])?,
+            fc3_w: w.tensor("fc3.weight", &[m2, f])?,
+            fc3_b: w.tensor("fc3.bias", &[m2])?,
+            core,
         })
     }
 }
@@ -108,14 +98,9 @@ impl TrainedNet for LstmNet {
 impl LstmNet {
     /// All tensors with their names and shapes (the file's content).
     pub fn to_tensors(&self) -> Vec<NamedTensor> {
-        let (h, f, m2) = (self.hidden, self.fc, 2 * self.horizon_steps);
-        let mut t = predictor_common::weights_writer::lstm_layer_tensors(
-            h,
-            [&self.w_ih, &self.w_hh, &self.b_ih, &self.b_hh],
-        );
+        let (f, m2) = (self.fc, 2 * self.horizon_steps);
+        let mut t = self.core.tensors();
         t.extend([
-            ("fc1.weight".into(), vec![f, h], self.fc1_w.clone()),
-            ("fc1.bias".into(), vec![f], self.fc1_b.clone()),
             ("fc2.weight".into(), vec![f, f], self.fc2_w.clone()),
             ("fc2.bias".into(), vec![f], self.fc2_b.clone()),
             ("fc3.weight".into(), vec![m2, f], self.fc3_w.clone()),
@@ -123,7 +108,7 @@ impl LstmNet {
             (
                 "norm.scale".into(),
                 vec![2],
-                vec![self.scale[0] as f32, self.scale[1] as f32],
+                self.scale.map(|v| v as f32).to_vec(),
             ),
         ]);
         t
@@ -131,27 +116,9 @@ impl LstmNet {
 
     /// The metadata strings.
     pub fn metadata(&self) -> HashMap<String, String> {
-        let mut m = HashMap::new();
-        m.insert("format".into(), FORMAT.into());
-        m.insert("hidden".into(), self.hidden.to_string());
-        m.insert("fc".into(), self.fc.to_string());
+        let mut m = self.core.metadata(FORMAT);
         m.insert("window".into(), self.window.to_string());
-        m.insert("horizon_steps".into(), self.horizon_steps.to_string());
-        m.insert("dt_s".into(), self.dt_s.to_string());
-        m.insert("trained_by".into(), self.trained_by.clone());
-        m.insert("training".into(), self.training.clone());
         m
-    }
-
-    /// The LSTM layer's weights.
-    pub fn layer(&self) -> LstmLayer<'_> {
-        LstmLayer {
-            hidden: self.hidden,
-            w_ih: &self.w_ih,
-            w_hh: &self.w_hh,
-            b_ih: &self.b_ih,
-            b_hh: &self.b_hh,
-        }
     }
 
     /// One LSTM step (Eq. 20) on normalised input `x`, updating `h`, `c` in place.
@@ -278,20 +245,22 @@ mod tests {
         let sh = 1.0 / (hidden as f32).sqrt();
         let sf = 1.0 / (fc as f32).sqrt();
         LstmNet {
-            hidden,
-            fc,
+            core: LstmCore {
+                hidden,
+                fc,
+                horizon_steps: m,
+                dt_s: 0.1,
+                trained_by: String::new(),
+                training: String::new(),
+                w_ih: r(1.0, h4 * 2),
+                w_hh: r(sh, h4 * hidden),
+                b_ih: r(0.5, h4),
+                b_hh: r(0.5, h4),
+                fc1_w: r(sh, fc * hidden),
+                fc1_b: r(0.1, fc),
+            },
             window: 250,
-            horizon_steps: m,
-            dt_s: 0.1,
             scale: [1.0, 0.05],
-            trained_by: String::new(),
-            training: String::new(),
-            w_ih: r(1.0, h4 * 2),
-            w_hh: r(sh, h4 * hidden),
-            b_ih: r(0.5, h4),
-            b_hh: r(0.5, h4),
-            fc1_w: r(sh, fc * hidden),
-            fc1_b: r(0.1, fc),
             fc2_w: r(sf, fc * fc),
             fc2_b: r(0.1, fc),
             fc3_w: r(sf, 2 * m * fc),

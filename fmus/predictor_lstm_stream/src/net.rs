@@ -26,7 +26,8 @@
 //! `trained_by`, `training`. Arithmetic is f32 throughout ([`predictor_common::lstm_cell`]: dot
 //! products in 8 partial sums, PyTorch's grouping of the gate sums).
 
-use predictor_common::lstm_cell::{dense_into, LstmLayer};
+use predictor_common::lstm_cell::dense_into;
+pub use predictor_common::lstm_core::LstmCore;
 use predictor_common::weights::{TrainedNet, WeightsFile};
 use serde::{Deserialize, Serialize};
 
@@ -41,28 +42,28 @@ pub const FORMAT: &str = "predictor_lstm_stream/1";
 /// The streaming network and its metadata (read-only once loaded).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StreamNet {
-    /// LSTM cell size H.
-    pub hidden: usize,
-    /// Width F of the head's hidden layer.
-    pub fc: usize,
-    /// Trajectory length m (points at dt, 2dt, … m·dt).
-    pub horizon_steps: usize,
+    /// The LSTM layer, `fc1` and the metadata (shared with the windowed network); its fields
+    /// read as the network's own through `Deref`.
+    pub core: LstmCore,
     /// Samples to see before the prediction is trusted (`ready`).
     pub warmup: usize,
-    /// Sample period the network was trained at [s].
-    pub dt_s: f64,
     /// Input/output divisors: heave [m], pitch [rad].
     pub scale: [f32; 2],
-    pub trained_by: String,
-    pub training: String,
-    pub w_ih: Vec<f32>,
-    pub w_hh: Vec<f32>,
-    pub b_ih: Vec<f32>,
-    pub b_hh: Vec<f32>,
-    pub fc1_w: Vec<f32>,
-    pub fc1_b: Vec<f32>,
     pub fc2_w: Vec<f32>,
     pub fc2_b: Vec<f32>,
+}
+
+impl std::ops::Deref for StreamNet {
+    type Target = LstmCore;
+    fn deref(&self) -> &LstmCore {
+        &self.core
+    }
+}
+
+impl std::ops::DerefMut for StreamNet {
+    fn deref_mut(&mut self) -> &mut LstmCore {
+        &mut self.core
+    }
 }
 
 /// The recurrent state (h, c) plus scratch; part of the FMU state.
@@ -104,32 +105,15 @@ impl TrainedNet for StreamNet {
     }
 
     fn from_weights(w: &WeightsFile) -> Result<Self, WeightsError> {
-        let dt_s = w.dt_s()?;
-        let hidden = w.size("hidden")?;
-        let fc = w.size("fc")?;
-        let horizon_steps = w.size("horizon_steps")?;
         let warmup = w.size("warmup")?;
-        let get = |name: &str, shape: &[usize]| w.tensor(name, shape);
-        let m2 = 2 * horizon_steps;
-        let scale = w.scale()?;
-        let [w_ih, w_hh, b_ih, b_hh] = w.lstm_layer(hidden)?;
+        let core = LstmCore::read(w)?;
+        let (f, m2) = (core.fc, 2 * core.horizon_steps);
         Ok(StreamNet {
-            hidden,
-            fc,
-            horizon_steps,
             warmup,
-            dt_s,
-            scale,
-            trained_by: w.text("trained_by"),
-            training: w.text("training"),
-            w_ih,
-            w_hh,
-            b_ih,
-            b_hh,
-            fc1_w: get("fc1.weight", &[fc, hidden])?,
-            fc1_b: get("fc1.bias", &[fc])?,
-            fc2_w: get("fc2.weight", &[m2, fc])?,
-            fc2_b: get("fc2.bias", &[m2])?,
+            scale: w.scale()?,
+            fc2_w: w.tensor("fc2.weight", &[m2, f])?,
+            fc2_b: w.tensor("fc2.bias", &[m2])?,
+            core,
         })
     }
 }
@@ -137,14 +121,9 @@ impl TrainedNet for StreamNet {
 impl StreamNet {
     /// All tensors with names and shapes (the file's content).
     pub fn to_tensors(&self) -> Vec<NamedTensor> {
-        let (h, f, m2) = (self.hidden, self.fc, 2 * self.horizon_steps);
-        let mut t = predictor_common::weights_writer::lstm_layer_tensors(
-            h,
-            [&self.w_ih, &self.w_hh, &self.b_ih, &self.b_hh],
-        );
+        let (f, m2) = (self.fc, 2 * self.horizon_steps);
+        let mut t = self.core.tensors();
         t.extend([
-            ("fc1.weight".into(), vec![f, h], self.fc1_w.clone()),
-            ("fc1.bias".into(), vec![f], self.fc1_b.clone()),
             ("fc2.weight".into(), vec![m2, f], self.fc2_w.clone()),
             ("fc2.bias".into(), vec![m2], self.fc2_b.clone()),
             ("norm.scale".into(), vec![2], self.scale.to_vec()),
@@ -154,32 +133,14 @@ impl StreamNet {
 
     /// The metadata strings.
     pub fn metadata(&self) -> HashMap<String, String> {
-        let mut m = HashMap::new();
-        m.insert("format".into(), FORMAT.into());
-        m.insert("hidden".into(), self.hidden.to_string());
-        m.insert("fc".into(), self.fc.to_string());
-        m.insert("horizon_steps".into(), self.horizon_steps.to_string());
+        let mut m = self.core.metadata(FORMAT);
         m.insert("warmup".into(), self.warmup.to_string());
-        m.insert("dt_s".into(), self.dt_s.to_string());
-        m.insert("trained_by".into(), self.trained_by.clone());
-        m.insert("training".into(), self.training.clone());
         m
     }
 
     /// The safetensors bytes of this network.
     pub fn to_bytes(&self) -> Result<Vec<u8>, WeightsError> {
         serialize(&self.to_tensors(), &self.metadata())
-    }
-
-    /// The LSTM layer's weights.
-    pub fn layer(&self) -> LstmLayer<'_> {
-        LstmLayer {
-            hidden: self.hidden,
-            w_ih: &self.w_ih,
-            w_hh: &self.w_hh,
-            b_ih: &self.b_ih,
-            b_hh: &self.b_hh,
-        }
     }
 
     /// One LSTM step (Eq. 20) on the normalised input `x`, updating `st` in place (a state of
@@ -261,21 +222,23 @@ mod tests {
     #[test]
     fn one_cell_step_is_eq_20() {
         let net = StreamNet {
-            hidden: 1,
-            fc: 1,
-            horizon_steps: 1,
+            core: LstmCore {
+                hidden: 1,
+                fc: 1,
+                horizon_steps: 1,
+                dt_s: 0.1,
+                trained_by: String::new(),
+                training: String::new(),
+                // rows i, f, g, o; columns heave, pitch
+                w_ih: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8],
+                w_hh: vec![0.9, -0.1, 0.2, -0.3],
+                b_ih: vec![0.01, 0.02, 0.03, 0.04],
+                b_hh: vec![-0.01, 0.0, 0.01, 0.0],
+                fc1_w: vec![1.0],
+                fc1_b: vec![0.0],
+            },
             warmup: 1,
-            dt_s: 0.1,
             scale: [1.0, 1.0],
-            trained_by: String::new(),
-            training: String::new(),
-            // rows i, f, g, o; columns heave, pitch
-            w_ih: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8],
-            w_hh: vec![0.9, -0.1, 0.2, -0.3],
-            b_ih: vec![0.01, 0.02, 0.03, 0.04],
-            b_hh: vec![-0.01, 0.0, 0.01, 0.0],
-            fc1_w: vec![1.0],
-            fc1_b: vec![0.0],
             fc2_w: vec![1.0, 2.0],
             fc2_b: vec![0.0, 0.0],
         };

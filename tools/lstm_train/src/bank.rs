@@ -35,6 +35,7 @@ use crate::data::DT_S;
 use crate::seas::{self, Chain, SeaSpec};
 use anyhow::{bail, Context, Result};
 use nalgebra::{DMatrix, DVector};
+use predictor_common::lstm_core::LstmCore;
 use predictor_lstm::LstmNet;
 use predictor_lstm_stream::{LstmState, StreamNet};
 
@@ -265,20 +266,22 @@ pub fn stream_skeleton(cfg: &BankConfig, scale: [f64; 2], warmup: usize) -> Resu
         fc1_w[(h + i) * h + i] = -1.0;
     }
     Ok(StreamNet {
-        hidden: h,
-        fc: f,
-        horizon_steps: HORIZON_STEPS,
+        core: LstmCore {
+            hidden: h,
+            fc: f,
+            horizon_steps: HORIZON_STEPS,
+            dt_s: DT_S,
+            trained_by: String::new(),
+            training: String::new(),
+            w_ih,
+            w_hh,
+            b_ih,
+            b_hh,
+            fc1_w,
+            fc1_b: vec![0.0; f],
+        },
         warmup,
-        dt_s: DT_S,
         scale: [scale[0] as f32, scale[1] as f32],
-        trained_by: String::new(),
-        training: String::new(),
-        w_ih,
-        w_hh,
-        b_ih,
-        b_hh,
-        fc1_w,
-        fc1_b: vec![0.0; f],
         fc2_w: vec![0.0; 2 * HORIZON_STEPS * f],
         fc2_b: vec![0.0; 2 * HORIZON_STEPS],
     })
@@ -341,20 +344,22 @@ pub fn windowed_skeleton(
         fc2_w[i * fc + i] = 1.0;
     }
     Ok(LstmNet {
-        hidden: h,
-        fc,
+        core: LstmCore {
+            hidden: h,
+            fc,
+            horizon_steps: HORIZON_STEPS,
+            dt_s: DT_S,
+            trained_by: String::new(),
+            training: String::new(),
+            w_ih,
+            w_hh,
+            b_ih,
+            b_hh,
+            fc1_w,
+            fc1_b: vec![0.0; fc],
+        },
         window,
-        horizon_steps: HORIZON_STEPS,
-        dt_s: DT_S,
         scale,
-        trained_by: String::new(),
-        training: String::new(),
-        w_ih,
-        w_hh,
-        b_ih,
-        b_hh,
-        fc1_w,
-        fc1_b: vec![0.0; fc],
         fc2_w,
         fc2_b: vec![0.0; fc],
         fc3_w: vec![0.0; 2 * HORIZON_STEPS * fc],

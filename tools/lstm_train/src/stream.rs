@@ -25,6 +25,7 @@ use crate::data::{self, DT_S};
 use anyhow::{Context, Result};
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use predictor_common::lstm_core::LstmCore;
 use predictor_lstm_stream::{LstmState, StreamNet};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -223,20 +224,22 @@ impl CandleStream {
         let flat =
             |v: &Var| -> Result<Vec<f32>> { Ok(v.as_tensor().flatten_all()?.to_vec1::<f32>()?) };
         Ok(StreamNet {
-            hidden: cfg.hidden,
-            fc: cfg.fc,
-            horizon_steps: cfg.horizon_steps,
+            core: LstmCore {
+                hidden: cfg.hidden,
+                fc: cfg.fc,
+                horizon_steps: cfg.horizon_steps,
+                dt_s: DT_S,
+                trained_by: "cargo run -p lstm_train --release -- train-stream".into(),
+                training,
+                w_ih: flat(&self.w_ih)?,
+                w_hh: flat(&self.w_hh)?,
+                b_ih: flat(&self.b_ih)?,
+                b_hh: flat(&self.b_hh)?,
+                fc1_w: flat(&self.fc1_w)?,
+                fc1_b: flat(&self.fc1_b)?,
+            },
             warmup: cfg.warmup,
-            dt_s: DT_S,
             scale,
-            trained_by: "cargo run -p lstm_train --release -- train-stream".into(),
-            training,
-            w_ih: flat(&self.w_ih)?,
-            w_hh: flat(&self.w_hh)?,
-            b_ih: flat(&self.b_ih)?,
-            b_hh: flat(&self.b_hh)?,
-            fc1_w: flat(&self.fc1_w)?,
-            fc1_b: flat(&self.fc1_b)?,
             fc2_w: flat(&self.fc2_w)?,
             fc2_b: flat(&self.fc2_b)?,
         })

@@ -7,6 +7,7 @@ use super::config::TrainConfig;
 use crate::data::DT_S;
 use anyhow::Result;
 use candle_core::{DType, Device, Tensor, Var};
+use predictor_common::lstm_core::LstmCore;
 use predictor_lstm::LstmNet;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -151,20 +152,22 @@ impl CandleNet {
         let v =
             |x: &Var| -> Result<Vec<f32>> { Ok(x.as_tensor().flatten_all()?.to_vec1::<f32>()?) };
         Ok(LstmNet {
-            hidden: cfg.hidden,
-            fc: cfg.fc,
+            core: LstmCore {
+                hidden: cfg.hidden,
+                fc: cfg.fc,
+                horizon_steps: cfg.horizon_steps,
+                dt_s: DT_S,
+                trained_by: cfg.command(),
+                training,
+                w_ih: v(&self.w_ih)?,
+                w_hh: v(&self.w_hh)?,
+                b_ih: v(&self.b_ih)?,
+                b_hh: v(&self.b_hh)?,
+                fc1_w: v(&self.fc1_w)?,
+                fc1_b: v(&self.fc1_b)?,
+            },
             window: cfg.window,
-            horizon_steps: cfg.horizon_steps,
-            dt_s: DT_S,
             scale,
-            trained_by: cfg.command(),
-            training,
-            w_ih: v(&self.w_ih)?,
-            w_hh: v(&self.w_hh)?,
-            b_ih: v(&self.b_ih)?,
-            b_hh: v(&self.b_hh)?,
-            fc1_w: v(&self.fc1_w)?,
-            fc1_b: v(&self.fc1_b)?,
             fc2_w: v(&self.fc2_w)?,
             fc2_b: v(&self.fc2_b)?,
             fc3_w: v(&self.fc3_w)?,
