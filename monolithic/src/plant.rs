@@ -27,6 +27,8 @@ pub const N: usize = sling_set::physics::N;
 /// The plant, ready to integrate.
 pub struct Plant {
     sahc: Vec<SahcCylinder>,
+    /// Each cylinder's orifice pole bound ([`policy::orifice_pole_gain`]), for the step cut.
+    pole_gain: Vec<f64>,
     slings: sling_set::physics::Params,
     wreck: wp::Params,
     barge: Record,
@@ -155,8 +157,12 @@ impl Parts {
                 "integration step {dt_s} s: positive expected"
             )));
         }
+        let pole_gain = (self.sahc.iter())
+            .map(|c| policy::orifice_pole_gain(&c.params))
+            .collect();
         Ok(Plant {
             sahc: self.sahc,
+            pole_gain,
             slings,
             wreck,
             barge,
@@ -273,11 +279,8 @@ impl Plant {
     fn step(&self, t: f64, y: &Joint, xv: &[f64; N]) -> Result<Joint, MonolithicError> {
         // The step is cut into equal RK4 steps as the FMU cuts its sub-step, by the most any
         // cylinder needs (1 unless a chamber is nearly empty with the valve wide open).
-        let splits = (self.sahc.iter().zip(&y.s).zip(xv))
-            .map(|((c, s), &v)| {
-                let gain = policy::orifice_pole_gain(&c.params);
-                policy::rk4_splits(&c.params, gain, s.x_m, v, self.dt_s)
-            })
+        let splits = (self.sahc.iter().zip(&self.pole_gain).zip(&y.s).zip(xv))
+            .map(|(((c, &gain), s), &v)| policy::rk4_splits(&c.params, gain, s.x_m, v, self.dt_s))
             .max()
             .unwrap_or(1);
         let h = self.dt_s / f64::from(splits);
