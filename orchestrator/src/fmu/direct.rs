@@ -18,6 +18,11 @@ impl FmuSlave {
     /// lengths); `nvr == 0` makes no call.
     #[inline]
     pub fn set_real_status(&mut self, vr: &[u32], values: &[f64]) -> fmi2Status {
+        debug_assert_eq!(
+            vr.len(),
+            values.len(),
+            "exchange plan: one value per reference"
+        );
         let n = vr.len().min(values.len());
         if n == 0 {
             return FMI2_OK;
@@ -32,6 +37,11 @@ impl FmuSlave {
     /// `fmi2GetReal`, as [`set_real_status`](Self::set_real_status).
     #[inline]
     pub fn get_real_status(&mut self, vr: &[u32], values: &mut [f64]) -> fmi2Status {
+        debug_assert_eq!(
+            vr.len(),
+            values.len(),
+            "exchange plan: one slot per reference"
+        );
         let n = vr.len().min(values.len());
         if n == 0 {
             return FMI2_OK;
