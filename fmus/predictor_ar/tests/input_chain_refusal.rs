@@ -15,6 +15,7 @@ fn noisy_or_filtered_input_is_refused_naming_the_parameter() {
         noise_std: [0.063, 0.00239],
         eq21: false,
         omega_n: 0.8,
+        target_filtered: false,
     };
     for chain in [
         noisy,

@@ -12,9 +12,11 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 /// Default Eq. 21 natural frequency [rad/s] (paper Sect. 4.3).
 pub const DEFAULT_OMEGA_N: f64 = 0.8;
 
-/// What the predictor's inputs are: the contract parameters `noise_heave`, `noise_pitch`,
-/// `input_filter` and `omega_n`. The inputs are u = F(x + n): x the true motion, n white noise of
-/// std `noise_std` per sample, F the Eq. 21 low-pass (ωn = `omega_n`) when `eq21`, else identity.
+/// What the predictor's inputs are and what it predicts: the contract parameters `noise_heave`,
+/// `noise_pitch`, `input_filter`, `omega_n` and `target`. The inputs are u = F(x + n): x the true
+/// motion, n white noise of std `noise_std` per sample, F the Eq. 21 low-pass (ωn = `omega_n`)
+/// when `eq21`, else identity. The prediction is of x, or of F(x) (the chain without its noise)
+/// when `target_filtered`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InputChain {
     /// Std of the white measurement noise per sample, `[heave m, pitch rad]`; 0 = clean.
@@ -23,6 +25,10 @@ pub struct InputChain {
     pub eq21: bool,
     /// Natural frequency of the Eq. 21 filter [rad/s] (used when `eq21`).
     pub omega_n: f64,
+    /// The prediction is of the filtered motion F(x) (`target` = 1; only with `eq21`, F being
+    /// the identity otherwise): what the paper's network was trained to predict.
+    #[serde(default)]
+    pub target_filtered: bool,
 }
 
 impl Default for InputChain {
@@ -37,6 +43,7 @@ impl InputChain {
         noise_std: [0.0, 0.0],
         eq21: false,
         omega_n: DEFAULT_OMEGA_N,
+        target_filtered: false,
     };
     /// True when the inputs are noise-free.
     pub fn is_noise_free(&self) -> bool {
@@ -46,14 +53,22 @@ impl InputChain {
     pub fn is_clean(&self) -> bool {
         self.is_noise_free() && !self.eq21
     }
-    /// Name of the chain's kind: `clean`, `noisy`, `noisy_eq21` or `clean_eq21` (weight sets
+    /// True when the prediction is of the filtered motion F(x), not of x (`target` = 1 with
+    /// `input_filter` = 1).
+    pub fn predicts_filtered(&self) -> bool {
+        self.eq21 && self.target_filtered
+    }
+    /// Name of the chain's kind: `clean`, `noisy`, `noisy_eq21` or `clean_eq21`, with
+    /// `_target_filtered` appended when the prediction is of the filtered motion (weight sets
     /// and coefficient sets are named after it).
     pub fn tag(&self) -> &'static str {
-        match (self.is_noise_free(), self.eq21) {
-            (true, false) => "clean",
-            (false, false) => "noisy",
-            (false, true) => "noisy_eq21",
-            (true, true) => "clean_eq21",
+        match (self.is_noise_free(), self.eq21, self.predicts_filtered()) {
+            (true, false, _) => "clean",
+            (false, false, _) => "noisy",
+            (false, true, false) => "noisy_eq21",
+            (true, true, false) => "clean_eq21",
+            (false, true, true) => "noisy_eq21_target_filtered",
+            (true, true, true) => "clean_eq21_target_filtered",
         }
     }
     /// The contract parameters that declare this chain, with their values (for messages).
@@ -64,7 +79,10 @@ impl InputChain {
             self.noise_std[1],
             self.eq21 as i32,
             if self.eq21 {
-                format!(", omega_n {} rad/s", self.omega_n)
+                format!(
+                    ", omega_n {} rad/s, target {}",
+                    self.omega_n, self.target_filtered as i32
+                )
             } else {
                 String::new()
             }
@@ -73,9 +91,11 @@ impl InputChain {
     /// The refusal of a predictor that has no model for this chain: names the parameters that
     /// declare it and the chains `available`.
     pub fn refusal(&self, model: &str, available: &[&str]) -> ModelError {
-        let params = match (self.is_noise_free(), self.eq21) {
-            (false, true) => "noise_heave/noise_pitch/input_filter",
-            (false, false) => "noise_heave/noise_pitch",
+        let params = match (self.is_noise_free(), self.eq21, self.predicts_filtered()) {
+            (false, true, false) => "noise_heave/noise_pitch/input_filter",
+            (false, true, true) => "noise_heave/noise_pitch/input_filter/target",
+            (true, true, true) => "input_filter/target",
+            (false, false, _) => "noise_heave/noise_pitch",
             _ => "input_filter",
         };
         ModelError::Error(format!(

@@ -16,20 +16,24 @@ pub fn test_motion(t: f64) -> [f64; 2] {
     [h, p]
 }
 
-/// Parameter settings declaring `chain`, as `extra` pairs for [`instantiate`] (the Integer
-/// `input_filter` through [`INPUT_FILTER_MARKER`]).
+/// Parameter settings declaring `chain`, as `extra` pairs for [`instantiate`] (the Integers
+/// `input_filter` and `target` through [`INPUT_FILTER_MARKER`] and [`TARGET_MARKER`]).
 pub fn chain_settings(chain: &InputChain) -> Vec<(u32, f64)> {
     vec![
         (vr::NOISE_HEAVE, chain.noise_std[0]),
         (vr::NOISE_PITCH, chain.noise_std[1]),
         (vr::OMEGA_N, chain.omega_n),
         (INPUT_FILTER_MARKER, chain.eq21 as i32 as f64),
+        (TARGET_MARKER, chain.target_filtered as i32 as f64),
     ]
 }
 
 /// In the `extra` list of [`instantiate`], this pseudo value reference sets the Integer
 /// `input_filter` (Real value references never reach it).
 pub const INPUT_FILTER_MARKER: u32 = u32::MAX;
+/// In the `extra` list of [`instantiate`], this pseudo value reference sets the Integer
+/// `target`.
+pub const TARGET_MARKER: u32 = u32::MAX - 1;
 
 fn with_filter(extra: &[(u32, f64)], filter: i32) -> Vec<(u32, f64)> {
     let mut v = extra.to_vec();
@@ -48,7 +52,7 @@ pub fn check_refuses_chain<P: Predictor>(
     e.extend(chain_settings(chain));
     match instantiate::<P>(resource_dir, 1.0, &e) {
         Err(ModelError::Error(msg)) => assert!(
-            ["noise_heave", "noise_pitch", "input_filter"]
+            ["noise_heave", "noise_pitch", "input_filter", "target"]
                 .iter()
                 .any(|p| msg.contains(p)),
             "refusal of {} names no contract parameter: {msg}",
@@ -82,6 +86,8 @@ pub fn instantiate<P: Predictor>(
     for (r, v) in extra {
         if *r == INPUT_FILTER_MARKER {
             values.set_integer(vr::INPUT_FILTER, *v as i32);
+        } else if *r == TARGET_MARKER {
+            values.set_integer(vr::TARGET, *v as i32);
         } else {
             values.set_real(*r, *v);
         }
@@ -150,11 +156,29 @@ pub fn check_contract<P: Predictor>(resource_dir: Option<&Path>, extra: &[(u32, 
             && filter.value_reference == vr::INPUT_FILTER
             && filter.causality == Causality::Parameter
     );
+    let target = md
+        .variables
+        .iter()
+        .find(|v| v.name == "target")
+        .expect("target missing");
+    assert!(
+        matches!(target.kind, VarKind::Integer { .. })
+            && target.value_reference == vr::TARGET
+            && target.causality == Causality::Parameter
+    );
 
     // 1b. An input_filter other than 0/1 is an error naming it.
     match instantiate::<P>(resource_dir, 1.0, &with_filter(extra, 2)) {
         Err(ModelError::Error(msg)) => assert!(msg.contains("input_filter"), "{msg}"),
         other => panic!("input_filter 2 accepted: {:?}", other.map(|_| ())),
+    }
+
+    // 1c. A target other than 0/1 is an error naming it.
+    let mut bad_target = extra.to_vec();
+    bad_target.push((TARGET_MARKER, 2.0));
+    match instantiate::<P>(resource_dir, 1.0, &bad_target) {
+        Err(ModelError::Error(msg)) => assert!(msg.contains("target"), "{msg}"),
+        other => panic!("target 2 accepted: {:?}", other.map(|_| ())),
     }
 
     // 2. Ready flag, pass-through, sample_period at a 5 ms communication step.
@@ -259,11 +283,19 @@ macro_rules! weight_set_selection_tests {
                         noise_std: noisy,
                         eq21: false,
                         omega_n: 0.8,
+                        target_filtered: false,
+                    },
+                    "noisy_eq21" => $crate::InputChain {
+                        noise_std: noisy,
+                        eq21: true,
+                        omega_n: 0.8,
+                        target_filtered: false,
                     },
                     _ => $crate::InputChain {
                         noise_std: noisy,
                         eq21: true,
                         omega_n: 0.8,
+                        target_filtered: true,
                     },
                 }
             }
@@ -318,11 +350,12 @@ macro_rules! weight_set_selection_tests {
                     assert_eq!(used, tag, "the {tag} chain ran the {used} set");
                     preds.push(p);
                 }
-                // Three different networks.
-                assert!(
-                    preds[0] != preds[1] && preds[1] != preds[2] && preds[0] != preds[2],
-                    "{preds:?}"
-                );
+                // A different network for every set.
+                for (i, a) in preds.iter().enumerate() {
+                    for b in preds.iter().skip(i + 1) {
+                        assert!(a != b, "{preds:?}");
+                    }
+                }
             }
 
             #[test]

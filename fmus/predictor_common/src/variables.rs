@@ -22,6 +22,7 @@ struct Settings {
     noise_pitch_rad: f64,
     omega_n: f64,
     input_filter: i32,
+    target: i32,
 }
 
 /// The contract's table, in a module of its own: `variables!` generates a `vr` module there,
@@ -68,6 +69,10 @@ mod declared {
         Integer INPUT_FILTER: Parameter Fixed "input_filter" .start(0).range(0.0, 1.0)
             .bind_i32(|s| &mut s.input_filter)
             .describe("0: the inputs are the (noisy) measurement samples; 1: they passed the Eq. 21 low-pass");
+        /// Integer parameter: 0 = predict the true motion, 1 = the filtered motion.
+        Integer TARGET: Parameter Fixed "target" .start(0).range(0.0, 1.0)
+            .bind_i32(|s| &mut s.target)
+            .describe("0: predict the true motion; 1: predict the motion through the Eq. 21 low-pass without the noise (the paper's network target; with input_filter = 0 the same as 0)");
         // The predictor's own parameters are described here, before `ready`.
         /// Boolean output: enough history held.
         Boolean READY: Output Discrete "ready" .start(false).depends_on(&[])
@@ -76,8 +81,8 @@ mod declared {
 }
 
 /// Value references of the contract (identical in every predictor FMU): Real `HEAVE` ..
-/// `OMEGA_N` then the predictor's own parameters from `FIRST_EXTRA`, Integer `INPUT_FILTER`,
-/// Boolean `READY`.
+/// `OMEGA_N` then the predictor's own parameters from `FIRST_EXTRA`, Integer `INPUT_FILTER` and
+/// `TARGET`, Boolean `READY`.
 pub mod vr {
     pub use super::declared::vr::*;
     /// First value reference of the predictor-specific Real parameters (after the contract's
@@ -118,6 +123,7 @@ pub fn read_config<P: Predictor>(values: &Values) -> Result<Config<P::Extra>, Mo
             noise_std: [s.noise_heave_m, s.noise_pitch_rad],
             eq21: s.input_filter == 1,
             omega_n: s.omega_n,
+            target_filtered: s.input_filter == 1 && s.target == 1,
         },
         extra,
     })

@@ -244,8 +244,8 @@ mod tests {
 
 /// The input chain a weight set was fitted for, from its metadata: `chain` (tag, see
 /// [`crate::InputChain::tag`]), `chain.noise_heave` [m], `chain.noise_pitch` [rad],
-/// `chain.input_filter` (0/1), `chain.omega_n` [rad/s]. A file without `chain` was fitted on
-/// clean inputs.
+/// `chain.input_filter` (0/1), `chain.omega_n` [rad/s], `chain.target` (0/1, absent = 0: the
+/// set predicts the true motion). A file without `chain` was fitted on clean inputs.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SetChain {
     /// File the set was read from (for messages).
@@ -254,8 +254,9 @@ pub struct SetChain {
 }
 
 /// Weight-set tags a network predictor may ship, in file order: `<stem>.safetensors` (clean),
-/// `<stem>_noisy.safetensors`, `<stem>_noisy_eq21.safetensors`.
-pub const SET_TAGS: [&str; 3] = ["clean", "noisy", "noisy_eq21"];
+/// `<stem>_noisy.safetensors`, `<stem>_noisy_eq21.safetensors`,
+/// `<stem>_noisy_eq21_target_filtered.safetensors` (the paper's target: the filtered motion).
+pub const SET_TAGS: [&str; 4] = ["clean", "noisy", "noisy_eq21", "noisy_eq21_target_filtered"];
 
 /// A declared noise std is accepted by a noisy set fitted for σ when σ / 2 ≤ declared ≤ 2σ.
 pub const NOISE_FACTOR: f64 = 2.0;
@@ -293,10 +294,16 @@ impl WeightsFile<'_> {
                     ))
                 })
         };
+        let target = if self.text("chain.target").is_empty() {
+            0.0
+        } else {
+            num("chain.target")?
+        };
         let chain = crate::InputChain {
             noise_std: [num("chain.noise_heave")?, num("chain.noise_pitch")?],
             eq21: num("chain.input_filter")? == 1.0,
             omega_n: num("chain.omega_n")?,
+            target_filtered: target == 1.0,
         };
         if chain.tag() != tag {
             return Err(WeightsError(format!(

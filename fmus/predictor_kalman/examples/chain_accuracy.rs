@@ -94,6 +94,7 @@ fn main() {
                     noise_std: noise,
                     eq21: false,
                     omega_n: 0.8,
+                    target_filtered: false,
                 },
             ),
             (
@@ -102,6 +103,7 @@ fn main() {
                     noise_std: noise,
                     eq21: true,
                     omega_n: 0.8,
+                    target_filtered: false,
                 },
             ),
         ];

@@ -181,6 +181,12 @@ impl Predictor for Kalman {
                 p.stages
             )));
         }
+        if cfg.chain.predicts_filtered() {
+            return Err(cfg.chain.refusal(
+                Self::MODEL_IDENTIFIER,
+                &["clean", "noisy", "noisy_eq21", "clean_eq21"],
+            ));
+        }
         self.chain = cfg.chain;
         self.dt_s = cfg.sample_period_s;
         self.horizon_s = cfg.horizon_s;

@@ -28,6 +28,7 @@ fn beats_persistence_on_noisy_filtered_input() {
         noise_std: [0.063, 0.00239],
         eq21: true,
         omega_n: 0.8,
+        target_filtered: false,
     };
     let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 77);
     let rs = ResponseSpectrum::new(&sea, &rao);

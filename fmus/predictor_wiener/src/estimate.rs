@@ -151,6 +151,7 @@ mod tests {
             noise_std: [0.063, 0.00239],
             eq21: true,
             omega_n: 0.8,
+            target_filtered: false,
         };
         let inputs = crate::chain::apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 5);
         let est = estimate_spectrum(&inputs, 0.1, &chain).unwrap();

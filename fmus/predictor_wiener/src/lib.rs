@@ -225,11 +225,13 @@ pub fn wiener_weights(
 }
 
 /// The noise-aware predictor: as [`wiener_weights`], for inputs that passed `chain`
-/// (measurement noise, and the Eq. 21 low-pass when `chain.eq21`), predicting the clean motion.
+/// (measurement noise, and the Eq. 21 low-pass when `chain.eq21`), predicting the clean motion
+/// (or, with `chain.target_filtered`, the clean motion through the filter, f ∗ x).
 /// With u_a = f ∗ (x_a + n_a) (f the filter's taps, [`chain::ChainModel`]):
 ///
 ///   C_{u_a u_b}(m) = Σ Re(S_ab |G|² e^{−iωmΔ}) + δ_ab σ_a² Σ_j f_j f_{j+|m|},
-///   E[x_y(t+h) u_a(t)] = Σ Re(S_ya conj(G) e^{−iωh}),   G(ω) = Σ_j f_j e^{iωjΔ}.
+///   E[x_y(t+h) u_a(t)] = Σ Re(S_ya conj(G) e^{−iωh}),   G(ω) = Σ_j f_j e^{iωjΔ},
+///   E[(f ∗ x_y)(t+h) u_a(t)] = Σ Re(S_ya |G|² e^{−iωh}).
 // The normal equations are sized 2n from the window length n set just above; every index is
 // below 2n or the filter-tap count.
 #[allow(clippy::indexing_slicing)]
@@ -246,7 +248,24 @@ pub fn wiener_weights_chain(
     let g = cm.transfer(rs.omega(), dt_s);
     let g2: Vec<(f64, f64)> = g.iter().map(|(x, y)| (x * x + y * y, 0.0)).collect();
     let g_conj: Vec<(f64, f64)> = g.iter().map(|(x, y)| (*x, -*y)).collect();
-    let sd = [rs.cov(0, 0, 0.0).sqrt(), rs.cov(1, 1, 0.0).sqrt()];
+    // The target: x itself, or f ∗ x (`target` = 1), whose cross-covariance with u carries
+    // G·conj(G) = |G|² instead of conj(G).
+    let target_weight = if chain.predicts_filtered() {
+        &g2
+    } else {
+        &g_conj
+    };
+    let sd = if chain.predicts_filtered() {
+        [0, 1].map(|a| {
+            rs.cov_grid_weighted(a, a, 0.0, dt_s, 1, &g2)
+                .first()
+                .copied()
+                .unwrap_or(0.0)
+                .sqrt()
+        })
+    } else {
+        [rs.cov(0, 0, 0.0).sqrt(), rs.cov(1, 1, 0.0).sqrt()]
+    };
     // Input covariances at lags k·dt, k = −(n−1)..(n−1), unscaled first.
     let mut lag = [
         [vec![0.0; 2 * n - 1], vec![0.0; 2 * n - 1]],
@@ -287,7 +306,7 @@ pub fn wiener_weights_chain(
         let mut r = DVector::<f64>::zeros(m);
         for (ai, &a) in used.iter().enumerate() {
             // E[y(t+h) u_a(t − iΔ)] = C_yu_a(h + iΔ).
-            let c = rs.cov_grid_weighted(y, a, horizon_s, dt_s, n, &g_conj);
+            let c = rs.cov_grid_weighted(y, a, horizon_s, dt_s, n, target_weight);
             for (i, v) in c.into_iter().enumerate() {
                 r[idx(ai, i)] = v / (sd[y] * sd_in[a]);
             }

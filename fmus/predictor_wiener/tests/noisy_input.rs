@@ -29,6 +29,7 @@ fn beats_persistence_and_matches_its_theory_on_noisy_input() {
             noise_std: [0.063, 0.00239],
             eq21,
             omega_n: 0.8,
+            target_filtered: false,
         };
         let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 78);
         let h = 2.0;
@@ -58,5 +59,58 @@ fn beats_persistence_and_matches_its_theory_on_noisy_input() {
                 clean_weights[a]
             );
         }
+    }
+}
+
+/// With `target` = 1 the predictor estimates the motion through the Eq. 21 filter (the noise-free
+/// chain output), to its own theoretical error, and far better than the weights for the true
+/// motion do at that target.
+#[test]
+fn predicts_the_filtered_motion_when_its_target_says_so() {
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9003, 1500.0, 0.1);
+    let rs = ResponseSpectrum::new(&sea, &rao);
+    let motion_target = InputChain {
+        noise_std: [0.063, 0.00239],
+        eq21: true,
+        omega_n: 0.8,
+        target_filtered: false,
+    };
+    let filtered_target = InputChain {
+        target_filtered: true,
+        ..motion_target
+    };
+    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, 0.1, 79);
+    let noise_free = InputChain {
+        noise_std: [0.0; 2],
+        ..motion_target
+    };
+    let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, 0.1, 0);
+    let h = 3.0;
+    let wie = chain_rmse::<Wiener>(&filtered_target, &inputs, &filtered_truth, h, WARMUP);
+    let motion = chain_rmse::<Wiener>(&motion_target, &inputs, &filtered_truth, h, WARMUP);
+    let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &filtered_truth, h, WARMUP);
+    let theory = wiener_weights_chain(&rs, &filtered_target, 300, 0.1, h, true)
+        .unwrap()
+        .error_std;
+    for a in 0..2 {
+        assert!(
+            (wie[a] / theory[a] - 1.0).abs() < 0.15,
+            "ch {a}: empirical {} vs theory {}",
+            wie[a],
+            theory[a]
+        );
+        assert!(
+            wie[a] < 0.5 * motion[a] && wie[a] < 0.3 * per[a],
+            "ch {a}: {} vs motion-target weights {} and persistence {}",
+            wie[a],
+            motion[a],
+            per[a]
+        );
     }
 }
