@@ -27,6 +27,7 @@
         <InitialValue variable="horizon"><Real value="3.0"/></InitialValue>
         <InitialValue variable="sample_period"><Real value="0.1"/></InitialValue>
         <InitialValue variable="input_filter"><Integer value="1"/></InitialValue>
+        <InitialValue variable="target"><Integer value="1"/></InitialValue>
       </InitialValues>
     </Simulator>
     <Simulator name="sahc_1" source="resources/sahc_cylinder.fmu">

@@ -425,7 +425,7 @@ pub fn stream_nrmse(net: &StreamNet, input: &[[f64; 2]], truth: &[[f64; 2]], k: 
 pub fn training_text(chain: Chain, cfg: &BankConfig, what: &str) -> String {
     let seas = seas::training_seas();
     format!(
-        "{what}: resonator bank in the LSTM's near-linear regime (lstm_train::bank), read-out by ridge least squares on {} synthetic seas (JONSWAP gamma 3.3, Tp 8..16 s x Hs 1..5 m less Hs 3/Tp 12, Hs 2/Tp 10, Hs 4/Tp 14; seeds 10000..{}; 2000 s at 0.1 s), inputs {} chain{}, clean targets; {}",
+        "{what}: resonator bank in the LSTM's near-linear regime (lstm_train::bank), read-out by ridge least squares on {} synthetic seas (JONSWAP gamma 3.3, Tp 8..16 s x Hs 1..5 m less Hs 3/Tp 12, Hs 2/Tp 10, Hs 4/Tp 14; seeds 10000..{}; 2000 s at 0.1 s), inputs {} chain{}, {}; {}",
         seas.len(),
         10_000 + seas.len() - 1,
         chain.tag(),
@@ -443,13 +443,18 @@ pub fn training_text(chain: Chain, cfg: &BankConfig, what: &str) -> String {
                 }
             )
         },
+        if chain.target_filtered() {
+            "targets the clean motion through the same Eq. 21 low-pass without noise"
+        } else {
+            "clean targets"
+        },
         cfg.args()
     )
 }
 
 /// Metadata keys that declare the input chain a weight set was fitted for (read by the FMUs'
 /// selection): `chain` (tag), `chain.noise_heave` [m], `chain.noise_pitch` [rad],
-/// `chain.input_filter` (0/1), `chain.omega_n` [rad/s].
+/// `chain.input_filter` (0/1), `chain.omega_n` [rad/s], `chain.target` (0/1).
 pub fn chain_metadata(chain: Chain) -> Vec<(String, String)> {
     let n = chain.noise_std();
     vec![
@@ -461,6 +466,10 @@ pub fn chain_metadata(chain: Chain) -> Vec<(String, String)> {
             u8::from(chain.eq21()).to_string(),
         ),
         ("chain.omega_n".into(), chain.omega_n().to_string()),
+        (
+            "chain.target".into(),
+            u8::from(chain.target_filtered()).to_string(),
+        ),
     ]
 }
 

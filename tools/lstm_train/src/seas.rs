@@ -15,7 +15,8 @@
 //! Input chains ([`Chain`]) as the salvage system feeds a predictor: the clean motion; the raw
 //! noisy samples (`sensor_filter` white noise, σ = 0.063 m / 2.39e-3 rad per 0.1 s sample: 0.2 ×
 //! the test-sea std); the same noisy samples through the Eq. 21 low-pass (ωn 0.8 rad/s). The
-//! targets are always the clean motion. Noise seeds: training record i uses 10 000 + i, the
+//! targets are the clean motion, except for the filtered-target chain (the paper's network
+//! target: the clean motion through the same low-pass, without noise). Noise seeds: training record i uses 10 000 + i, the
 //! validation sea 3000, evaluation sea j uses 2000 + j (the test sea keeps 2000); no seed is
 //! shared between the three sets.
 
@@ -67,10 +68,11 @@ impl SeaSpec {
             .collect()
     }
 
-    /// (input through `chain`, clean truth).
+    /// (input through `chain`, the chain's target: the clean truth, or the clean truth through
+    /// the Eq. 21 low-pass for [`Chain::NoisyEq21TargetFiltered`]).
     pub fn series(&self, chain: Chain) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let clean = self.clean();
-        (chain.apply(&clean, self.noise_seed), clean)
+        (chain.apply(&clean, self.noise_seed), chain.target(&clean))
     }
 }
 
@@ -119,10 +121,21 @@ pub enum Chain {
     Noisy,
     /// Noisy samples through the Eq. 21 low-pass.
     NoisyEq21,
+    /// As [`Chain::NoisyEq21`], the target being the motion through the Eq. 21 low-pass
+    /// without the noise (the contract's `target` = 1: the paper's network target).
+    NoisyEq21TargetFiltered,
 }
 
 impl Chain {
+    /// The three input chains, each predicting the true motion (the ceiling's chains).
     pub const ALL: [Chain; 3] = [Chain::Clean, Chain::Noisy, Chain::NoisyEq21];
+    /// Every chain a network set is fitted for: [`Chain::ALL`] and the filtered target.
+    pub const SETS: [Chain; 4] = [
+        Chain::Clean,
+        Chain::Noisy,
+        Chain::NoisyEq21,
+        Chain::NoisyEq21TargetFiltered,
+    ];
 
     /// Tag used in file names and tables (the contract's chain tag).
     pub fn tag(self) -> &'static str {
@@ -130,12 +143,18 @@ impl Chain {
             Chain::Clean => "clean",
             Chain::Noisy => "noisy",
             Chain::NoisyEq21 => "noisy_eq21",
+            Chain::NoisyEq21TargetFiltered => "noisy_eq21_target_filtered",
         }
     }
 
     /// Parse a tag.
     pub fn from_tag(s: &str) -> Option<Chain> {
-        Chain::ALL.into_iter().find(|c| c.tag() == s)
+        Chain::SETS.into_iter().find(|c| c.tag() == s)
+    }
+
+    /// The target is the filtered motion (contract `target` = 1).
+    pub fn target_filtered(self) -> bool {
+        self == Chain::NoisyEq21TargetFiltered
     }
 
     /// White-noise std per sample [m, rad] (0 for clean).
@@ -148,7 +167,7 @@ impl Chain {
 
     /// Eq. 21 filter in the chain.
     pub fn eq21(self) -> bool {
-        self == Chain::NoisyEq21
+        matches!(self, Chain::NoisyEq21 | Chain::NoisyEq21TargetFiltered)
     }
 
     /// Eq. 21 natural frequency [rad/s].
@@ -162,7 +181,31 @@ impl Chain {
             noise_std: self.noise_std(),
             eq21: self.eq21(),
             omega_n: self.omega_n(),
+            target_filtered: self.target_filtered(),
         }
+    }
+
+    /// What a predictor for this chain predicts, for the clean motion `x`: `x` itself, or `x`
+    /// through the Eq. 21 low-pass without noise (in the sensor's timing, as [`Chain::apply`]).
+    pub fn target(self, x: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        if !self.target_filtered() {
+            return x.to_vec();
+        }
+        let mut s = Sensor::new(
+            SensorParams {
+                noise_std: [0.0; 2],
+                ..SensorParams::defaults()
+            },
+            0.0,
+        );
+        x.iter()
+            .enumerate()
+            .map(|(k, u)| {
+                s.take_sample(*u);
+                let o = s.outputs(k as f64 * DT_S);
+                [o[0].lowpass, o[1].lowpass]
+            })
+            .collect()
     }
 
     /// The input the predictor sees for the clean motion `x`, noise stream `seed`: output k is

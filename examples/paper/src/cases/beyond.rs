@@ -3,7 +3,7 @@
 //! (`own_*`: the Kalman predictor without noise; `shaping_*`: the noise-aware predictors with a
 //! notch at the wreck's sling-suspension resonance), reported by `loop_section`.
 
-use super::spec::{estimator_chain, fmt_x, CaseSpec, Plan};
+use super::spec::{estimator_chain, fmt_x, true_motion_target, CaseSpec, Plan};
 use super::variant::{Mode, Variant};
 
 /// Default sensor noise of the sensor FMU (`noise_heave` [m], `noise_pitch` [rad]): 0.2 × the
@@ -102,7 +102,7 @@ pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
                 } else {
                     format!("q{}_", fmt_x(q).trim_start_matches('p'))
                 };
-                v.push(
+                v.push(true_motion_target(
                     CaseSpec::new(
                         format!("shaping_{}_{tag}{}", var.key(), fmt_x(h)),
                         "shaping",
@@ -119,7 +119,7 @@ pub fn loop_cases(plan: &Plan) -> Vec<CaseSpec> {
                     .set("predictor.notch_omega", SHAPING_NOTCH_RAD_S)
                     .set("predictor.notch_q", q)
                     .at(h),
-                );
+                ));
             }
         }
     }

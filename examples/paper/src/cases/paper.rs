@@ -2,7 +2,7 @@
 //! Figs. 13 and 15 and the predictor swap (headline length), Fig. 12, the prediction-time
 //! sweeps, the estimators, Figs. 9 and 11 (prediction only) and the sea states.
 
-use super::spec::{estimator_chain, fmt_x, CaseSpec, Plan};
+use super::spec::{estimator_chain, fmt_x, true_motion_target, CaseSpec, Plan};
 use super::variant::{Mode, Sea, Variant};
 
 /// Fig. 13 (Sect. 4.2), no noise: none (the reference of every reduction), PHC, SAHC without
@@ -146,27 +146,32 @@ pub(super) fn horizon_sweeps(plan: &Plan, v: &mut Vec<CaseSpec>) {
         Variant::NoisyWiener,
         Variant::NoisyKalman,
     ] {
-        // The noise-aware predictors undo the Eq. 21 lag themselves: they predict the true
-        // motion, so their loop optimum lies near the oracle's best lead.
-        let hs = match var {
-            Variant::Noisy => &plan.horizons_s,
-            Variant::NoisyWiener | Variant::NoisyKalman => &plan.kalman_horizons_s,
-            _ => &plan.swap_horizons_s,
+        // The LSTM predicts the filtered signal, as the paper's network did (the system's
+        // `target` = 1), so its horizon includes the filter's lag. The noise-aware predictors
+        // are run predicting the true motion: they undo the Eq. 21 lag themselves, so their
+        // loop optimum lies near the oracle's best lead.
+        let (hs, true_motion) = match var {
+            Variant::Noisy => (&plan.horizons_s, false),
+            Variant::NoisyWiener | Variant::NoisyKalman => (&plan.kalman_horizons_s, true),
+            _ => (&plan.swap_horizons_s, false),
         };
         for &h in hs {
-            v.push(
-                CaseSpec::new(
-                    format!("sweep_{}_{}", var.key(), fmt_x(h)),
-                    "horizon_sweep",
-                    format!("{} {h} s", var.key()),
-                    var,
-                    Mode::Sahc,
-                    d,
-                    false,
-                )
-                .set("predictor.horizon", h)
-                .at(h),
-            );
+            let c = CaseSpec::new(
+                format!("sweep_{}_{}", var.key(), fmt_x(h)),
+                "horizon_sweep",
+                format!("{} {h} s", var.key()),
+                var,
+                Mode::Sahc,
+                d,
+                false,
+            )
+            .set("predictor.horizon", h)
+            .at(h);
+            v.push(if true_motion {
+                true_motion_target(c)
+            } else {
+                c
+            });
         }
     }
 }

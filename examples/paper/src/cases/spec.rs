@@ -168,6 +168,13 @@ pub(super) fn estimator_chain(mut c: CaseSpec) -> CaseSpec {
         .set("predictor.input_filter", 0)
 }
 
+/// `c` with the predictor predicting the true motion (`target` = 0) although its system's
+/// parameter set (`predictor_noisy.ssv`) declares the paper's target, the filtered motion: the
+/// noise-aware predictors' cases at the loop's own horizons (≈ the oracle's best lead).
+pub(super) fn true_motion_target(c: CaseSpec) -> CaseSpec {
+    c.set("predictor.target", 0)
+}
+
 /// A swept value in a case name: sign as `p` / `m`, one decimal, `_` for the point.
 pub(super) fn fmt_x(x: f64) -> String {
     let s = format!("{x:+.1}");

@@ -1,4 +1,4 @@
-//! `fit-lstm [--net stream|windowed|both] [--chain clean|noisy|noisy_eq21|all] [--sweep]
+//! `fit-lstm [--net stream|windowed|both] [--chain clean|noisy|noisy_eq21|noisy_eq21_target_filtered|all] [--sweep]
 //! [--window N] [--out-dir DIR] [--f32] [bank options]`: the chain-aware LSTM weight sets
 //! ([`crate::bank`]); `--window` and `--out-dir` (windowed only) serve the input-length sweep.
 //! Bank options: `--hidden --omega-lo --omega-hi --kappa --gain --ridge --stride
@@ -58,9 +58,9 @@ fn bank_config(args: &[String]) -> Result<BankConfig> {
 /// The chains of `--chain` (default all).
 fn chains(args: &[String]) -> Result<Vec<Chain>> {
     Ok(match opt(args, "--chain").unwrap_or("all") {
-        "all" => Chain::ALL.to_vec(),
+        "all" => Chain::SETS.to_vec(),
         t => vec![Chain::from_tag(t).with_context(|| {
-            format!("--chain: expected clean, noisy, noisy_eq21 or all, found {t:?}")
+            format!("--chain: expected clean, noisy, noisy_eq21, noisy_eq21_target_filtered or all, found {t:?}")
         })?],
     })
 }
