@@ -5,9 +5,10 @@
 //!
 //! Seas: the test sea (Hs 3 m, Tp 12 s) with a seed no predictor was fitted on, Hs 2 m / Tp 10 s
 //! (off the Fig. 4 grid) and Hs 4 m / Tp 14 s. Records of 2000 s at 0.1 s; chains: clean, raw
-//! noisy samples and noisy + Eq. 21, noise 0.2 × the record's std per sample. Scored on
+//! noisy samples and noisy + Eq. 21, noise 0.2 × the record's std per sample, and noisy + Eq. 21
+//! with `target` = 1 (scored against the motion through Eq. 21 without the noise). Scored on
 //! t = 900 … 1950 s (the estimated-spectrum variants hold 900 s of input before they are ready),
-//! nRMSE = RMSE / STD of the clean signal, heave and pitch. The predictors run through their
+//! nRMSE = RMSE / STD of the clean signal (of the filtered one with `target` = 1), heave and pitch. The predictors run through their
 //! FMU code (`PredictorFmu::sample`), one instance per horizon.
 
 use predictor_common::testing::{chain_settings, instantiate};
@@ -106,7 +107,29 @@ fn main() {
                     target_filtered: false,
                 },
             ),
+            (
+                "noisy_eq21, target 1",
+                InputChain {
+                    noise_std: noise,
+                    eq21: true,
+                    omega_n: 0.8,
+                    target_filtered: true,
+                },
+            ),
         ];
+        // The target 1 truth: the motion through the Eq. 21 filter without the noise.
+        let filtered_truth = apply_chain(
+            &s.heave_m,
+            &s.pitch_rad,
+            &InputChain {
+                noise_std: [0.0; 2],
+                eq21: true,
+                omega_n: 0.8,
+                target_filtered: false,
+            },
+            DT,
+            0,
+        );
         println!(
             "\n## {label}: noise {:.4} m / {:.5} rad\n",
             noise[0], noise[1]
@@ -122,6 +145,11 @@ fn main() {
         println!("|---|---|{}---|", "---|".repeat(horizons.len()));
         for (name, chain) in chains {
             let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, DT, seed + 7);
+            let truth = if chain.predicts_filtered() {
+                &filtered_truth
+            } else {
+                &truth
+            };
             let preset_w = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
             let est_w = [(w + 4, 1.0)];
             let preset_k = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
@@ -133,19 +161,19 @@ fn main() {
                 rows.push((label.to_string(), r.into_iter().map(|x| x.0).collect(), us));
             };
             add("optimum (Wiener, true spectrum)", &|h| {
-                run::<Wiener>(&preset_w, &chain, &inputs, &truth, h)
+                run::<Wiener>(&preset_w, &chain, &inputs, truth, h)
             });
             add("Wiener, estimated spectrum", &|h| {
-                run::<Wiener>(&est_w, &chain, &inputs, &truth, h)
+                run::<Wiener>(&est_w, &chain, &inputs, truth, h)
             });
             add("Kalman, true spectrum", &|h| {
-                run::<Kalman>(&preset_k, &chain, &inputs, &truth, h)
+                run::<Kalman>(&preset_k, &chain, &inputs, truth, h)
             });
             add("Kalman, estimated spectrum", &|h| {
-                run::<Kalman>(&est_k, &chain, &inputs, &truth, h)
+                run::<Kalman>(&est_k, &chain, &inputs, truth, h)
             });
             add("persistence", &|h| {
-                run::<Persistence>(&[], &InputChain::CLEAN, &inputs, &truth, h)
+                run::<Persistence>(&[], &InputChain::CLEAN, &inputs, truth, h)
             });
             let opt = rows[0].1.clone();
             for (label, r, us) in &rows {

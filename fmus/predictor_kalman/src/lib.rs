@@ -1,7 +1,8 @@
 //! `predictor_kalman`: barge heave and pitch predicted by a Kalman filter on a state-space model
 //! of the motion spectrum, with the declared input chain (measurement noise, Eq. 21 low-pass)
 //! in the model. One Kalman update per sample (steady-state gain); the prediction is the
-//! posterior state propagated by `horizon` in closed form, C e^{A·horizon} ŝ. Equations,
+//! posterior state propagated by `horizon` in closed form, C e^{A·horizon} ŝ (with `target` = 1,
+//! the output of a noise-free copy of the Eq. 21 filter states, [`model::discretise`]). Equations,
 //! parameters and accuracy in README.md; the model in [`model`].
 #![deny(unsafe_code)]
 // No unwrap, expect or unchecked indexing outside tests: this code is reachable from the C ABI
@@ -119,7 +120,7 @@ impl Kalman {
         let res = fit_resonators(rs, self.m, self.bandwidth, self.stages).ok_or_else(|| {
             ModelError::Error("predictor_kalman: the motion spectrum has no energy to fit".into())
         })?;
-        let d = discretise(&res, &self.chain, self.dt_s);
+        let d = discretise(&res, &self.chain, self.dt_s, self.horizon_s);
         let f = Filter::new(&d, self.horizon_s).ok_or_else(|| {
             ModelError::Error(format!(
                 "predictor_kalman: Riccati equation did not converge ({} input, {} resonators)",
@@ -180,12 +181,6 @@ impl Predictor for Kalman {
                 "stages: expected 1 (resonators) or 2 (two-stage band models), found {}",
                 p.stages
             )));
-        }
-        if cfg.chain.predicts_filtered() {
-            return Err(cfg.chain.refusal(
-                Self::MODEL_IDENTIFIER,
-                &["clean", "noisy", "noisy_eq21", "clean_eq21"],
-            ));
         }
         self.chain = cfg.chain;
         self.dt_s = cfg.sample_period_s;

@@ -8,7 +8,8 @@
 //!
 //! Input chain: u_k = z_k[0] per channel, z_{k+1} = Φ_f z_k + Γ_f (x_k + n_k) for Eq. 21 (the
 //! sensor's timing: the value at t_k holds measurements up to k − 1), or u_k = x_k + n_k without
-//! it; n white with the contract's std.
+//! it; n white with the contract's std. With the filtered target (`target` = 1) a second,
+//! noise-free copy of the filter states, driven by the motion alone, gives F(x) ([`discretise`]).
 
 // Indexing here is in bounds by construction: matrix kernels over the state dimension n fixed when the model is built; every index is below n by the loop bounds.
 #![allow(clippy::indexing_slicing)]
@@ -249,15 +250,41 @@ pub struct Discrete {
     pub c: DMatrix<f64>,
     /// Continuous signal dynamics (resonator block only, padded to the full state).
     pub a_c: DMatrix<f64>,
+    /// What is predicted, from the state at its own time: C (the motion), or with the
+    /// filtered target the output rows of the noise-free filter copy.
+    pub target: DMatrix<f64>,
+    /// With the filtered target, the whole sample steps H of the horizon: the prediction is
+    /// `target` Φ^H (the copy is driven by x(t_k + δ), δ = horizon − H·T, so its output
+    /// H steps on is the filtered motion at t_k + horizon). `None`: C e^{A_c·horizon}.
+    pub target_steps: Option<usize>,
 }
 
-/// Build the discrete model of `res` through `chain` at sample period `dt_s`.
-pub fn discretise(res: &Resonators, chain: &InputChain, dt_s: f64) -> Discrete {
+/// Split `horizon_s` into whole sample periods and a remainder: (H, δ), 0 ≤ δ < `dt_s`
+/// (a horizon within 1e-9 of a multiple of the period is that multiple, δ = 0).
+pub fn horizon_steps(horizon_s: f64, dt_s: f64) -> (usize, f64) {
+    let steps = horizon_s / dt_s;
+    let near = steps.round();
+    if (steps - near).abs() <= 1e-9 * near.max(1.0) {
+        (near.max(0.0) as usize, 0.0)
+    } else {
+        let whole = steps.floor().max(0.0);
+        (whole as usize, (horizon_s - whole * dt_s).max(0.0))
+    }
+}
+
+/// Build the discrete model of `res` through `chain` at sample period `dt_s`, predicting
+/// `horizon_s` ahead. With the filtered target (`chain.predicts_filtered()`) the state carries a
+/// second, noise-free copy of the Eq. 21 filter states, driven by x(t_k + δ) (δ the part of
+/// the horizon beyond whole sample periods, [`horizon_steps`]): y_{k+1} = Φ_f y_k +
+/// Γ_f C e^{A_c δ} s_k, so that y_{k+H}\[0\] = Σ_j f_j x(t_k + horizon − jT), the filtered
+/// motion at t_k + horizon in the sensor's timing (f the filter's taps, f_0 = 0).
+pub fn discretise(res: &Resonators, chain: &InputChain, dt_s: f64, horizon_s: f64) -> Discrete {
     let m = res.omega.len();
     let bs = 2 * res.stages.clamp(1, 2);
     let ns = bs * m;
     let nz = if chain.eq21 { 4 } else { 0 };
-    let n = ns + nz;
+    let ny = if chain.predicts_filtered() { 4 } else { 0 };
+    let n = ns + nz + ny;
     let mut phi = DMatrix::zeros(n, n);
     let mut q = DMatrix::zeros(n, n);
     let mut a_c = DMatrix::zeros(n, n);
@@ -351,6 +378,33 @@ pub fn discretise(res: &Resonators, chain: &InputChain, dt_s: f64) -> Discrete {
             r[(ch, ch)] = chain.noise_std[ch].powi(2).max(floor[ch]);
         }
     }
+    let mut target = c.clone();
+    let mut target_steps = None;
+    if ny > 0 {
+        let (steps, delta) = horizon_steps(horizon_s, dt_s);
+        // C e^{A_c δ} on the resonator states (C itself when the horizon is whole samples).
+        let c_delta = if delta > 0.0 {
+            let e = expm(&(a_c.view((0, 0), (ns, ns)) * delta));
+            c.view((0, 0), (2, ns)) * e
+        } else {
+            c.view((0, 0), (2, ns)).into_owned()
+        };
+        let (pf, gf) = sensor_filter::lowpass::transition(chain.omega_n, dt_s);
+        target = DMatrix::zeros(2, n);
+        for ch in 0..2 {
+            let o = ns + nz + 2 * ch;
+            for a in 0..2 {
+                for b in 0..2 {
+                    phi[(o + a, o + b)] = pf[a][b];
+                }
+                for s in 0..ns {
+                    phi[(o + a, s)] = gf[a] * c_delta[(ch, s)];
+                }
+            }
+            target[(ch, o)] = 1.0;
+        }
+        target_steps = Some(steps);
+    }
     Discrete {
         phi,
         q,
@@ -358,6 +412,8 @@ pub fn discretise(res: &Resonators, chain: &InputChain, dt_s: f64) -> Discrete {
         r,
         c,
         a_c,
+        target,
+        target_steps,
     }
 }
 
@@ -444,7 +500,8 @@ pub struct Filter {
     pub k: Vec<f64>,
     /// H (2 × n).
     pub h: Vec<f64>,
-    /// C e^{A_c horizon} (2 × n): the clean motion `horizon` after the sample.
+    /// C e^{A_c horizon} (2 × n): the clean motion `horizon` after the sample (with the
+    /// filtered target, the noise-free filter copy's output rows × Φ^H).
     pub pred: Vec<f64>,
     /// Prior state x_{k|k−1}.
     pub x: Vec<f64>,
@@ -459,13 +516,21 @@ impl Filter {
     pub fn new(d: &Discrete, horizon_s: f64) -> Option<Self> {
         let (k, p_prior) = steady_gain(d)?;
         let n = d.phi.nrows();
-        let e = expm(&(&d.a_c * horizon_s));
-        let pred = &d.c * e;
+        let pred = match d.target_steps {
+            None => &d.c * expm(&(&d.a_c * horizon_s)),
+            Some(steps) => {
+                let mut p = d.target.clone();
+                for _ in 0..steps {
+                    p = &p * &d.phi;
+                }
+                p
+            }
+        };
         // Posterior covariance and the model's own error of the prediction.
         let post_cov = (DMatrix::<f64>::identity(n, n) - &k * &d.h) * &p_prior;
         let pe = &pred * &post_cov * pred.transpose();
         let st = stationary(d);
-        let sig = &d.c * &st * d.c.transpose();
+        let sig = &d.target * &st * d.target.transpose();
         let cp = &pred * &st * pred.transpose();
         // Var(x(t+h) − C e^{Ah} ŝ) = Var(x) − C e Σ eᵀ Cᵀ + C e P eᵀ Cᵀ  (unbiased model).
         let model_error_std =
@@ -535,11 +600,77 @@ impl Filter {
 /// Stationary state covariance of the resonators (Var p = 1, Var ṗ = ω²), padded.
 fn stationary(d: &Discrete) -> DMatrix<f64> {
     let mut p = d.q.clone();
-    // Doubling of the Lyapunov sum Σ Φ^k Q Φ^kᵀ (resonator block only matters for C).
+    // Doubling of the Lyapunov sum Σ Φ^k Q Φ^kᵀ (the resonator block for C, with the
+    // noise-free filter copy for the filtered target).
     let mut a = d.phi.clone();
     for _ in 0..30 {
         p = &p + &a * &p * a.transpose();
         a = &a * &a;
     }
     p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use seakeeping::rao::RaoTable;
+    use seakeeping::sea::SeaState;
+
+    #[test]
+    fn horizon_steps_splits_whole_periods_and_the_rest() {
+        assert_eq!(horizon_steps(3.0, 0.1), (30, 0.0));
+        assert_eq!(horizon_steps(0.0, 0.1), (0, 0.0));
+        let (h, d) = horizon_steps(0.55, 0.1);
+        assert_eq!(h, 5);
+        assert!((d - 0.05).abs() < 1e-12, "{d}");
+    }
+
+    /// The filtered-target prediction between samples joins the whole-sample ones at both ends
+    /// (the copy driven by x(t_k + δ) is the copy driven by x(t_k) at δ = 0, and one step on
+    /// at δ = T): on a record, the predictions just past 2.9 s and just short of 3 s are those
+    /// at 2.9 s and 3 s, and 2.95 s lies between.
+    #[test]
+    fn filtered_target_prediction_is_continuous_across_sample_periods() {
+        let sea = SeaState {
+            hs_m: 3.0,
+            tp_s: 12.0,
+            gamma: 3.3,
+        };
+        let rao = RaoTable::embedded_default();
+        let rs = ResponseSpectrum::new(&sea, &rao);
+        let res = fit_resonators(&rs, 16, 1.2, 2).unwrap();
+        let chain = InputChain {
+            noise_std: [0.063, 0.00239],
+            eq21: true,
+            omega_n: 0.8,
+            target_filtered: true,
+        };
+        let s = seakeeping::synth::generate(&sea, &rao, 9006, 300.0, 0.1);
+        let inputs = predictor_wiener::chain::apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 3);
+        let run = |h: f64| -> Vec<[f64; 2]> {
+            let mut f = Filter::new(&discretise(&res, &chain, 0.1, h), h).unwrap();
+            inputs.iter().map(|u| f.update(*u)).skip(600).collect()
+        };
+        // RMS difference, relative to the RMS of `b`, heave and pitch.
+        let dist = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+            [0, 1].map(|c| {
+                let d: f64 = a.iter().zip(b).map(|(x, y)| (x[c] - y[c]).powi(2)).sum();
+                let n: f64 = b.iter().map(|y| y[c] * y[c]).sum();
+                (d / n).sqrt()
+            })
+        };
+        let (whole, next, mid) = (run(2.9), run(3.0), run(2.95));
+        let (after, before) = (run(2.9 + 1e-6), run(3.0 - 1e-6));
+        for c in 0..2 {
+            assert!(dist(&after, &whole)[c] < 1e-4, "{:?}", dist(&after, &whole));
+            assert!(dist(&before, &next)[c] < 1e-4, "{:?}", dist(&before, &next));
+            let gap = dist(&whole, &next)[c];
+            assert!(
+                dist(&mid, &whole)[c] < 0.75 * gap && dist(&mid, &next)[c] < 0.75 * gap,
+                "2.95 s: {:?} from 2.9 s, {:?} from 3 s",
+                dist(&mid, &whole),
+                dist(&mid, &next)
+            );
+        }
+    }
 }

@@ -2,11 +2,11 @@
 //! predictor beats persistence by far and comes close to the noise-aware optimum's theoretical
 //! error (the 30 s finite-window linear predictor for the same chain, `predictor_wiener`).
 
-use predictor_common::testing::{chain_rmse, instantiate};
+use predictor_common::testing::{chain_rmse, chain_settings, instantiate};
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_kalman::Kalman;
 use predictor_wiener::chain::apply_chain;
-use predictor_wiener::{wiener_weights_chain, ResponseSpectrum};
+use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use seakeeping::synth::generate;
@@ -55,6 +55,62 @@ fn beats_persistence_on_noisy_filtered_input() {
     }
 }
 
+/// With `target` = 1 the Kalman predictor estimates the motion through the Eq. 21 filter without
+/// the noise (the paper's network target): at 3 s it beats persistence against that target, comes
+/// within 1.15× of the noise-aware Wiener predictor for the same chain and target, and is far
+/// better than its own prediction of the true motion scored against the filtered one.
+#[test]
+fn predicts_the_filtered_motion_when_its_target_says_so() {
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9003, 1500.0, 0.1);
+    let motion_target = InputChain {
+        noise_std: [0.063, 0.00239],
+        eq21: true,
+        omega_n: 0.8,
+        target_filtered: false,
+    };
+    let filtered_target = InputChain {
+        target_filtered: true,
+        ..motion_target
+    };
+    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, 0.1, 79);
+    let noise_free = InputChain {
+        noise_std: [0.0; 2],
+        ..motion_target
+    };
+    let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, 0.1, 0);
+    let h = 3.0;
+    let kal = chain_rmse::<Kalman>(&filtered_target, &inputs, &filtered_truth, h, WARMUP);
+    let wie = chain_rmse::<Wiener>(&filtered_target, &inputs, &filtered_truth, h, WARMUP);
+    let motion = chain_rmse::<Kalman>(&motion_target, &inputs, &filtered_truth, h, WARMUP);
+    let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &filtered_truth, h, WARMUP);
+    for a in 0..2 {
+        assert!(
+            kal[a] < per[a],
+            "ch {a}: Kalman {} vs persistence {}",
+            kal[a],
+            per[a]
+        );
+        assert!(
+            kal[a] < 1.15 * wie[a],
+            "ch {a}: Kalman {} vs Wiener {}",
+            kal[a],
+            wie[a]
+        );
+        assert!(
+            kal[a] < 0.5 * motion[a],
+            "ch {a}: Kalman {} vs its motion-target prediction {}",
+            kal[a],
+            motion[a]
+        );
+    }
+}
+
 /// A parameter outside what the model offers is refused at initialization, naming it.
 #[test]
 fn bad_stages_is_refused_naming_it() {
@@ -66,5 +122,121 @@ fn bad_stages_is_refused_naming_it() {
     match instantiate::<Kalman>(None, 1.0, &[(stages, 1.5)]) {
         Err(fmi2_export::ModelError::Error(m)) => assert!(m.contains("stages"), "{m}"),
         other => panic!("accepted: {:?}", other.map(|_| ())),
+    }
+}
+
+/// The filtered target has the sensor's timing (the value at t_k holds the motion up to
+/// k − 1, `apply_chain`): on noise-free Eq. 21 input the prediction of the filtered motion
+/// 0.5 s ahead is near exact against that sequence, and a sample off either way is far worse.
+#[test]
+fn filtered_target_keeps_the_sensor_timing() {
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9004, 300.0, 0.1);
+    let chain = InputChain {
+        noise_std: [0.0; 2],
+        eq21: true,
+        omega_n: 0.8,
+        target_filtered: true,
+    };
+    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 0);
+    let truth = inputs.clone();
+    let later: Vec<[f64; 2]> = truth.iter().skip(1).copied().collect();
+    let earlier: Vec<[f64; 2]> = std::iter::once(truth[0])
+        .chain(truth.iter().copied())
+        .collect();
+    let h = 0.5;
+    let on = chain_rmse::<Kalman>(&chain, &inputs, &truth, h, WARMUP);
+    let late = chain_rmse::<Kalman>(&chain, &inputs, &later, h, WARMUP);
+    let early = chain_rmse::<Kalman>(&chain, &inputs, &earlier, h, WARMUP);
+    for a in 0..2 {
+        assert!(
+            on[a] < 0.1 * late[a] && on[a] < 0.1 * early[a],
+            "ch {a}: {} on the sensor's timing, {} a sample later, {} a sample earlier",
+            on[a],
+            late[a],
+            early[a]
+        );
+    }
+}
+
+/// Prediction RMSE at horizon `h_s` of the Kalman predictor with the estimated spectrum
+/// (`spectrum` = 1), scored once it is ready.
+fn estimated_rmse(
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h_s: f64,
+) -> [f64; 2] {
+    let spectrum = predictor_common::vr::FIRST_EXTRA
+        + Kalman::extra_parameters()
+            .iter()
+            .position(|p| p.name == "spectrum")
+            .unwrap() as u32;
+    let mut extra = vec![(spectrum, 1.0)];
+    extra.extend(chain_settings(chain));
+    let (mut m, _) = instantiate::<Kalman>(None, h_s, &extra).unwrap();
+    let k = (h_s / 0.1f64).round() as usize;
+    let (mut se, mut n) = ([0.0; 2], 0.0);
+    for (t, u) in inputs.iter().enumerate() {
+        let (p, ready) = m.sample(*u).unwrap();
+        if let (true, Some(x)) = (ready, truth.get(t + k)) {
+            for a in 0..2 {
+                se[a] += (p[a] - x[a]).powi(2);
+            }
+            n += 1.0;
+        }
+    }
+    assert!(n > 1000.0, "{n} samples scored");
+    se.map(|s| (s / n).sqrt())
+}
+
+/// With the spectrum estimated from the input, `target` = 1 still predicts the filtered motion:
+/// far better against it than the true-motion prediction, and close to the Wiener predictor
+/// that knows the true spectrum.
+#[test]
+fn predicts_the_filtered_motion_with_the_estimated_spectrum() {
+    let sea = SeaState {
+        hs_m: 3.0,
+        tp_s: 12.0,
+        gamma: 3.3,
+    };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9005, 1500.0, 0.1);
+    let motion_target = InputChain {
+        noise_std: [0.063, 0.00239],
+        eq21: true,
+        omega_n: 0.8,
+        target_filtered: false,
+    };
+    let filtered_target = InputChain {
+        target_filtered: true,
+        ..motion_target
+    };
+    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, 0.1, 81);
+    let noise_free = InputChain {
+        noise_std: [0.0; 2],
+        ..motion_target
+    };
+    let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, 0.1, 0);
+    let h = 3.0;
+    let kal = estimated_rmse(&filtered_target, &inputs, &filtered_truth, h);
+    let motion = estimated_rmse(&motion_target, &inputs, &filtered_truth, h);
+    let rs = ResponseSpectrum::new(&sea, &rao);
+    let opt = wiener_weights_chain(&rs, &filtered_target, 300, 0.1, h, true)
+        .unwrap()
+        .error_std;
+    for a in 0..2 {
+        assert!(
+            kal[a] < 0.5 * motion[a] && kal[a] < 1.4 * opt[a],
+            "ch {a}: {} vs the motion-target prediction {} and the optimum {}",
+            kal[a],
+            motion[a],
+            opt[a]
+        );
     }
 }
