@@ -99,12 +99,12 @@ const CHAINS: [Chain; 13] = [
         "model error only (nRMSE ≈ 0.003 at 0.6 s)",
     ),
     (
-        "windowed LSTM",
+        "windowed LSTM, filtered target (the paper's)",
         "noise + Eq. 21",
         "horizon_sweep",
         Some(Variant::Noisy),
         |_| true,
-        "weights trained for this chain (refused without)",
+        "it predicts the filtered signal: the filter's amplitude loss stays in the reference",
     ),
     (
         "AR",
@@ -147,12 +147,12 @@ const CHAINS: [Chain; 13] = [
         "residual prediction error in the wave band; notch phase lag",
     ),
     (
-        "streaming LSTM",
+        "streaming LSTM, filtered target",
         "noise + Eq. 21",
         "swap",
         Some(Variant::NoisyLstmStream),
         |_| true,
-        "one horizon (3 s) run; weights for the chain",
+        "one horizon (3 s) run; as the windowed LSTM",
     ),
     (
         "windowed LSTM",
@@ -254,7 +254,7 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
     );
     let _ = writeln!(
         md,
-        "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
+        "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. The LSTM rows run the systems' declared target, the filtered signal (`target` = 1, the paper's); the Wiener and Kalman rows predict the true motion (`target` = 0). *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
     );
     let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | what limits it |\n|---|---|---|---|---|---|");
     for (p, chain, group, var, pred, limit) in CHAINS {

@@ -17,6 +17,8 @@
 //! | 9.. | predictor-specific parameters | parameter (fixed) | | |
 //!
 //! Integer vr 0: `input_filter` (parameter): 1 when the inputs passed the Eq. 21 low-pass.
+//! Integer vr 1: `target` (parameter): 1 to predict the filtered motion without noise, 0 (the
+//! default) the true motion.
 //! Boolean vr 0: `ready` (output, discrete): false until the predictor holds enough history.
 //! Every variable is declared once ([`variables`]).
 //!

@@ -9,7 +9,10 @@
 //! filter). Then, with g(d) = Σ_j h_j h_{j+d}:
 //!
 //!   E[u_a(t+m) u_b(t)] = Σ_d g(d) C_ab((m + d)Δ) + σ_a² δ_ab g(m),
-//!   E[x_y(t+k) u_a(t−i)] = Σ_j h_j C_ya((k + i + j)Δ).
+//!   E[x_y(t+k) u_a(t−i)] = Σ_j h_j C_ya((k + i + j)Δ),
+//!
+//! and for the filtered-target chain, whose target is z = h ∗ x (the contract's `target` = 1),
+//! E[z_y(t+k) u_a(t−i)] = Σ_d g(d) C_ya((k + i + d)Δ), E[z_y²] = Σ_d g(d) C_yy(dΔ).
 //!
 //! The regressor is the window of both channels over N samples (30 s); the normal equations
 //! are solved by Cholesky once per chain and sea, for every horizon k = 1..50. Clean chain:
@@ -91,7 +94,18 @@ impl Ceiling {
             }
         }
         let sd_u = [lag[0][0][n - 1].sqrt(), lag[1][1][n - 1].sqrt()];
-        let sd_x = [cx(0, 0, 0).sqrt(), cx(1, 1, 0).sqrt()];
+        // The target: x, or z = h ∗ x for the filtered-target chain.
+        let filtered = chain.target_filtered();
+        let sd_x = [0, 1].map(|y| {
+            if filtered {
+                (-(p as isize)..=p as isize)
+                    .map(|d| gd(d) * cx(y, y, d))
+                    .sum::<f64>()
+                    .sqrt()
+            } else {
+                cx(y, y, 0).sqrt()
+            }
+        });
         // Scaled normal matrix, index 2 i + a.
         let m = 2 * n;
         let mut gm = DMatrix::<f64>::zeros(m, m);
@@ -126,7 +140,14 @@ impl Ceiling {
                 let mut r = DVector::<f64>::zeros(m);
                 for i in 0..n {
                     for a in 0..2 {
-                        let v: f64 = (0..p).map(|j| h[j] * cx(y, a, (k + i + j) as isize)).sum();
+                        let at = (k + i) as isize;
+                        let v: f64 = if filtered {
+                            (-(p as isize)..=p as isize)
+                                .map(|d| gd(d) * cx(y, a, at + d))
+                                .sum()
+                        } else {
+                            (0..p).map(|j| h[j] * cx(y, a, at + j as isize)).sum()
+                        };
                         r[2 * i + a] = v / (sd_x[y] * sd_u[a]);
                     }
                 }
@@ -185,9 +206,9 @@ mod tests {
     use crate::eval::{evaluate, Inputs};
 
     /// On the clean chain the ceiling is `predictor_wiener`'s predictor (same covariances,
-    /// same loading); on a noisy chain its theoretical error matches the error measured on a
-    /// long record of that chain, and it is worse than clean but better than the clean-input
-    /// weights fed the same noisy record.
+    /// same loading); on a noisy chain (the filtered target too) its theoretical error matches
+    /// the error measured on a long record of that chain, and it is worse than clean but better
+    /// than the clean-input weights fed the same noisy record.
     #[test]
     fn ceiling_matches_wiener_and_its_own_theory() {
         let sea = crate::seas::validation_sea();
@@ -202,7 +223,11 @@ mod tests {
                 assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-3), "{a} vs {b}");
             }
         }
-        for chain in [Chain::Noisy, Chain::NoisyEq21] {
+        for chain in [
+            Chain::Noisy,
+            Chain::NoisyEq21,
+            Chain::NoisyEq21TargetFiltered,
+        ] {
             let cn = Ceiling::new(&sea, chain, n, &ks).unwrap();
             let (input, truth) = sea.series(chain);
             let mut clean_w = c.clone();

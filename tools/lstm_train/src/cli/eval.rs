@@ -1,6 +1,6 @@
 //! `eval --out DIR [--stride K] [--fig9-epochs E] [--fig9-stride S] [--skip-sweep]`: nRMSE
 //! tables, Fig. 9 sweep, Fig. 11 rolling predictions as CSV + SVG ([`crate::eval`]).
-//! `eval ceiling --out DIR [--stride K]`: every predictor as a ratio to the noise-aware ceiling,
+//! `eval ceiling --out DIR [--stride K] [--chain TAG]`: every predictor as a ratio to the noise-aware ceiling,
 //! per input chain and evaluation sea ([`crate::chains`]), printed and written to
 //! `DIR/ceiling.csv`.
 
@@ -47,10 +47,15 @@ pub fn ceiling(args: &[String], root: &Path) -> Result<()> {
         .unwrap_or(5);
     let out = out_dir(args);
     let seas = crate::seas::evaluation_seas();
+    use crate::seas::Chain;
+    let chains = match opt(args, "--chain") {
+        None => Chain::SETS.to_vec(),
+        Some(t) => vec![Chain::from_tag(t).with_context(|| {
+            format!("--chain: expected clean, noisy, noisy_eq21 or noisy_eq21_target_filtered, found {t:?}")
+        })?],
+    };
     let rows =
-        crate::chains::ceiling_table(root, &seas, &crate::seas::Chain::ALL, stride, &mut |s| {
-            println!("{s}")
-        })?;
+        crate::chains::ceiling_table(root, &seas, &chains, stride, &mut |s| println!("{s}"))?;
     println!("{}", crate::chains::ceiling_text(&rows));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let f = out.join("ceiling.csv");
