@@ -11,7 +11,8 @@
 //! - [`observer`]: the per-step metrics observer.
 //! - [`metrics`]: STD, peaks, efficiencies, events (tested against closed forms);
 //!   [`spectrum`]: Welch spectra and band RMS.
-//! - [`loop_section`]: the closed-loop predictor study of `report.md`.
+//! - [`loop_section`]: the closed-loop predictor study of `report.md`; [`loop_ceiling`]: what
+//!   the ceiling's prediction error alone would cost there.
 //! - [`report`]: CSV, `summary.json`, `report.md`, one module per figure; [`plot`]: SVG figures.
 //! - [`paper_values`]: the paper's published numbers (constants, labelled as the paper's), and
 //!   beside them `comparisons.toml`: the reason for each difference from them.
@@ -19,6 +20,7 @@
 pub mod case_result;
 pub mod cases;
 pub mod cluster;
+pub mod loop_ceiling;
 pub mod loop_section;
 pub mod metrics;
 pub mod observer;

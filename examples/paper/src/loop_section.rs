@@ -7,7 +7,8 @@
 
 pub use crate::spectrum::{band_rms, welch, BANDS};
 
-use crate::cases::{CaseSpec, Variant, SHAPING_NOTCH_Q, SHAPING_NOTCH_RAD_S};
+use crate::cases::{CaseSpec, Variant, SENSOR_NOISE, SHAPING_NOTCH_Q, SHAPING_NOTCH_RAD_S};
+use crate::loop_ceiling::{CeilingChain, LoopCeiling};
 use crate::metrics::reduction_pct;
 use crate::runner::CaseResult;
 use crate::spectrum::OMEGA_MAX;
@@ -62,7 +63,8 @@ fn estimator(s: &CaseSpec) -> bool {
 }
 
 /// A row of the chain table: predictor, input chain, group, system variant, a filter on the
-/// case, and what limits it.
+/// case, what limits it, and the chain of its ceiling (none where the row predicts no true
+/// motion from a declared chain: the oracle, the filtered target, the estimator's output).
 type Chain = (
     &'static str,
     &'static str,
@@ -70,6 +72,7 @@ type Chain = (
     Option<Variant>,
     fn(&CaseSpec) -> bool,
     &'static str,
+    Option<CeilingChain>,
 );
 
 /// The rows of the chain table.
@@ -81,6 +84,7 @@ const CHAINS: [Chain; 13] = [
         None,
         |_| true,
         "the loop itself: hydraulics and sling dynamics",
+        None,
     ),
     (
         "windowed LSTM",
@@ -89,6 +93,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoiseFree),
         |_| true,
         "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
+        Some(CeilingChain::Clean),
     ),
     (
         "Kalman",
@@ -97,6 +102,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoiseFreeKalman),
         |_| true,
         "model error only (nRMSE ≈ 0.003 at 0.6 s)",
+        Some(CeilingChain::Clean),
     ),
     (
         "windowed LSTM, filtered target (the paper's)",
@@ -105,6 +111,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::Noisy),
         |_| true,
         "it predicts the filtered signal: the filter's amplitude loss stays in the reference",
+        None,
     ),
     (
         "AR",
@@ -113,6 +120,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyAr),
         |_| true,
         "fitted on clean motion: refuses a noisy chain",
+        Some(CeilingChain::NoisyEq21),
     ),
     (
         "Wiener (noise-aware)",
@@ -121,6 +129,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyWiener),
         |_| true,
         "noise amplified by the loop near the sling resonance",
+        Some(CeilingChain::NoisyEq21),
     ),
     (
         "Kalman",
@@ -129,6 +138,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyKalman),
         |_| true,
         "noise amplified by the loop near the sling resonance",
+        Some(CeilingChain::NoisyEq21),
     ),
     (
         "Wiener (noise-aware) + notch",
@@ -137,6 +147,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyWiener),
         |_| true,
         "residual prediction error in the wave band; notch phase lag",
+        Some(CeilingChain::NoisyEq21),
     ),
     (
         "Kalman + notch",
@@ -145,6 +156,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyKalman),
         |_| true,
         "residual prediction error in the wave band; notch phase lag",
+        Some(CeilingChain::NoisyEq21),
     ),
     (
         "streaming LSTM, filtered target",
@@ -153,6 +165,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyLstmStream),
         |_| true,
         "one horizon (3 s) run; as the windowed LSTM",
+        None,
     ),
     (
         "windowed LSTM",
@@ -161,6 +174,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::Noisy),
         estimator,
         "clean weights on the estimator's residual",
+        None,
     ),
     (
         "AR",
@@ -169,6 +183,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyAr),
         estimator,
         "the estimator's residual noise, iterated",
+        None,
     ),
     (
         "Wiener",
@@ -177,6 +192,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyWiener),
         estimator,
         "the estimator's residual noise (declared clean)",
+        None,
     ),
 ];
 
@@ -185,11 +201,24 @@ struct Reduction(Option<f64>);
 
 impl Reduction {
     fn of(&self, r: &CaseResult) -> Option<f64> {
-        Some(reduction_pct(
-            r.metrics.as_ref()?.wreck_heave_std_m,
-            self.0?,
-        ))
+        self.of_std(r.metrics.as_ref()?.wreck_heave_std_m)
     }
+    fn of_std(&self, std_m: f64) -> Option<f64> {
+        Some(reduction_pct(std_m, self.0?))
+    }
+}
+
+/// Natural frequency of the sensor's Eq. 21 low-pass [rad/s] (its modelDescription default).
+const EQ21_OMEGA_N: f64 = 0.8;
+
+/// The oracle's wreck heave STD at lead `h` [m] (Fig. 12's sweep, lead within 0.05 s of h).
+fn oracle_at(results: &[CaseResult], h: f64) -> Option<f64> {
+    results
+        .iter()
+        .filter(|r| r.spec.group == "fig12")
+        .find(|r| r.spec.x.is_some_and(|x| (x - h).abs() < 0.05))
+        .and_then(|r| r.metrics.as_ref())
+        .map(|m| m.wreck_heave_std_m)
 }
 
 /// Append the section to `md`, write `loop_spectrum.csv` to `out`.
@@ -256,8 +285,10 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
         md,
         "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. The LSTM rows run the systems' declared target, the filtered signal (`target` = 1, the paper's); the Wiener and Kalman rows predict the true motion (`target` = 0). *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
     );
-    let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | what limits it |\n|---|---|---|---|---|---|");
-    for (p, chain, group, var, pred, limit) in CHAINS {
+    let _ = writeln!(md, "*Ceiling's error alone*: the reduction if the prediction error were the noise-aware ceiling's at the row's horizon and chain (nRMSE ε, `predictor_wiener`'s 30 s optimum for the test sea) and passed the loop unamplified, √(σ_oracle(h)² + (ε σ_barge)²) with σ_oracle(h) the oracle at lead h from Fig. 12 (`loop_ceiling`); the measured reduction falls short of it by what the loop adds to the error.\n");
+    let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | ceiling's error alone | what limits it |\n|---|---|---|---|---|---|---|");
+    let ceiling = LoopCeiling::new([SENSOR_NOISE.0, SENSOR_NOISE.1], EQ21_OMEGA_N);
+    for (p, chain, group, var, pred, limit, ceiling_chain) in CHAINS {
         let Some(r) = best(results, group, var, pred) else {
             let why = refusal(results, group, var)
                 .map(|e| {
@@ -265,7 +296,7 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
                     format!("not run: {}", e.chars().take(160).collect::<String>())
                 })
                 .unwrap_or_else(|| "no case in this run".into());
-            let _ = writeln!(md, "| {p} | {chain} | | | | {why} |");
+            let _ = writeln!(md, "| {p} | {chain} | | | | | {why} |");
             continue;
         };
         let m = r
@@ -273,9 +304,18 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
             .as_ref()
             .map(|m| m.wreck_heave_std_m)
             .unwrap_or(f64::NAN);
+        let alone = ceiling_chain
+            .zip(ceiling.as_ref())
+            .zip(r.spec.x)
+            .and_then(|((c, lc), h)| {
+                let o = oracle_at(results, h)?;
+                red.of_std(lc.wreck_heave_std_m(c, h, o)?)
+            })
+            .map(|x| format!("{x:+.1} %"))
+            .unwrap_or_else(|| "–".into());
         let _ = writeln!(
             md,
-            "| {p} | {chain} | {} | {m:.4} | {} | {limit} |",
+            "| {p} | {chain} | {} | {m:.4} | {} | {alone} | {limit} |",
             r.spec.x.map(|x| format!("{x:.1}")).unwrap_or_default(),
             red.of(r).map(|x| format!("{x:+.1} %")).unwrap_or_default()
         );
