@@ -64,7 +64,8 @@ fn estimator(s: &CaseSpec) -> bool {
 
 /// A row of the chain table: predictor, input chain, group, system variant, a filter on the
 /// case, what limits it, and the chain of its ceiling (none where the row predicts no true
-/// motion from a declared chain: the oracle, the filtered target, the estimator's output).
+/// motion from a declared chain: the oracle, the filtered target, the estimator's output; and
+/// for the notch rows, whose phase lag makes the horizon no longer the lead the loop sees).
 type Chain = (
     &'static str,
     &'static str,
@@ -147,7 +148,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyWiener),
         |_| true,
         "residual prediction error in the wave band; notch phase lag",
-        Some(CeilingChain::NoisyEq21),
+        None,
     ),
     (
         "Kalman + notch",
@@ -156,7 +157,7 @@ const CHAINS: [Chain; 13] = [
         Some(Variant::NoisyKalman),
         |_| true,
         "residual prediction error in the wave band; notch phase lag",
-        Some(CeilingChain::NoisyEq21),
+        None,
     ),
     (
         "streaming LSTM, filtered target",
@@ -285,7 +286,7 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
         md,
         "Each row: the horizon with the smallest wreck heave STD among the row's cases, and its reduction against no compensation. Chains: *clean* = the barge motion itself; *noise + Eq. 21* = the paper's sensor (white noise 0.2 × STD per 0.1 s sample, Eq. 21 low-pass), declared to the predictor through its contract parameters (`examples/salvage/sensor_noise.ssv`); *Kalman estimator* = the sensor's wave-model observer, declared clean. The LSTM rows run the systems' declared target, the filtered signal (`target` = 1, the paper's); the Wiener and Kalman rows predict the true motion (`target` = 0). *Notch* = the loop-aware shaping, a causal notch at {SHAPING_NOTCH_RAD_S} rad/s, Q {SHAPING_NOTCH_Q} (`notch_omega`, `notch_q` of the Wiener and Kalman predictors; `fmus/PREDICTORS.md`).\n"
     );
-    let _ = writeln!(md, "*Ceiling's error alone*: the reduction if the prediction error were the noise-aware ceiling's at the row's horizon and chain (nRMSE ε, `predictor_wiener`'s 30 s optimum for the test sea) and passed the loop unamplified, √(σ_oracle(h)² + (ε σ_barge)²) with σ_oracle(h) the oracle at lead h from Fig. 12 (`loop_ceiling`); the measured reduction falls short of it by what the loop adds to the error.\n");
+    let _ = writeln!(md, "*Ceiling's error alone*: the reduction if the prediction error were the noise-aware ceiling's at the row's horizon and chain (nRMSE ε, `predictor_wiener`'s 30 s optimum for the test sea) and passed the loop unamplified, √(σ_oracle(h)² + (ε σ_barge)²) with σ_oracle(h) the oracle at lead h from Fig. 12 (`loop_ceiling`); the measured reduction falls short of it by what the loop adds to the error. Not given for the notch rows (the notch's phase lag makes the horizon differ from the lead the loop sees) nor where the row predicts no true motion from a declared chain.\n");
     let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | ceiling's error alone | what limits it |\n|---|---|---|---|---|---|---|");
     let ceiling = LoopCeiling::new([SENSOR_NOISE.0, SENSOR_NOISE.1], EQ21_OMEGA_N);
     for (p, chain, group, var, pred, limit, ceiling_chain) in CHAINS {

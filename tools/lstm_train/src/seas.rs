@@ -191,21 +191,7 @@ impl Chain {
         if !self.target_filtered() {
             return x.to_vec();
         }
-        let mut s = Sensor::new(
-            SensorParams {
-                noise_std: [0.0; 2],
-                ..SensorParams::defaults()
-            },
-            0.0,
-        );
-        x.iter()
-            .enumerate()
-            .map(|(k, u)| {
-                s.take_sample(*u);
-                let o = s.outputs(k as f64 * DT_S);
-                [o[0].lowpass, o[1].lowpass]
-            })
-            .collect()
+        sensor_outputs(x, [0.0; 2], 0, true)
     }
 
     /// The input the predictor sees for the clean motion `x`, noise stream `seed`: output k is
@@ -214,25 +200,7 @@ impl Chain {
         if self == Chain::Clean {
             return x.to_vec();
         }
-        let mut s = Sensor::new(
-            SensorParams {
-                seed,
-                ..SensorParams::defaults()
-            },
-            0.0,
-        );
-        x.iter()
-            .enumerate()
-            .map(|(k, u)| {
-                s.take_sample(*u);
-                let o = s.outputs(k as f64 * DT_S);
-                if self.eq21() {
-                    [o[0].lowpass, o[1].lowpass]
-                } else {
-                    [o[0].noisy, o[1].noisy]
-                }
-            })
-            .collect()
+        sensor_outputs(x, self.noise_std(), seed, self.eq21())
     }
 
     /// Impulse response of the chain's linear part (noise off), `len` taps: h[j] is the input
@@ -263,6 +231,32 @@ impl Chain {
         }
         out
     }
+}
+
+/// The sensor FMU's outputs for the clean motion `x` with white noise `noise_std` (stream
+/// `seed`): at each t_k after taking sample k, the Eq. 21 low-pass (`lowpass`) or the noisy
+/// sample.
+fn sensor_outputs(x: &[[f64; 2]], noise_std: [f64; 2], seed: u64, lowpass: bool) -> Vec<[f64; 2]> {
+    let mut s = Sensor::new(
+        SensorParams {
+            noise_std,
+            seed,
+            ..SensorParams::defaults()
+        },
+        0.0,
+    );
+    x.iter()
+        .enumerate()
+        .map(|(k, u)| {
+            s.take_sample(*u);
+            let o = s.outputs(k as f64 * DT_S);
+            if lowpass {
+                [o[0].lowpass, o[1].lowpass]
+            } else {
+                [o[0].noisy, o[1].noisy]
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
