@@ -46,8 +46,38 @@ pub fn serialize(
                 .map_err(|e| WeightsError(format!("tensor '{n}': {e}")))
         })
         .collect::<Result<_, _>>()?;
-    safetensors::serialize(views, Some(metadata.clone()))
-        .map_err(|e| WeightsError(format!("serialise: {e}")))
+    let bytes = safetensors::serialize(views, Some(metadata.clone()))
+        .map_err(|e| WeightsError(format!("serialise: {e}")))?;
+    sorted_header(&bytes)
+}
+
+/// `bytes` with the JSON header's keys in sorted order (safetensors writes the metadata in a
+/// hash map's order, which differs from run to run), padded with spaces to 8 bytes as the
+/// format asks: the same tensors and metadata give the same file. Tensor offsets are relative to
+/// the data section, which is unchanged.
+fn sorted_header(bytes: &[u8]) -> Result<Vec<u8>, WeightsError> {
+    let bad = || WeightsError("serialise: header out of bounds".into());
+    let len_bytes: [u8; 8] = bytes
+        .get(..8)
+        .and_then(|b| b.try_into().ok())
+        .ok_or_else(bad)?;
+    let n = usize::try_from(u64::from_le_bytes(len_bytes)).map_err(|_| bad())?;
+    let (header, data) = (
+        bytes.get(8..8 + n).ok_or_else(bad)?,
+        bytes.get(8 + n..).ok_or_else(bad)?,
+    );
+    let value: serde_json::Value = serde_json::from_slice(header)
+        .map_err(|e| WeightsError(format!("serialise: header: {e}")))?;
+    let mut sorted = serde_json::to_vec(&value)
+        .map_err(|e| WeightsError(format!("serialise: header: {e}")))?;
+    while sorted.len() % 8 != 0 {
+        sorted.push(b' ');
+    }
+    let mut out = Vec::with_capacity(8 + sorted.len() + data.len());
+    out.extend_from_slice(&(sorted.len() as u64).to_le_bytes());
+    out.extend_from_slice(&sorted);
+    out.extend_from_slice(data);
+    Ok(out)
 }
 
 /// The little-endian bytes of tensor `name`'s values as `dtype`.
@@ -102,6 +132,30 @@ mod tests {
             let y = f16_to_f32(f32_to_f16(x));
             assert!(((y - x) / x).abs() <= f32::powi(2.0, -11), "{x} -> {y}");
         }
+    }
+
+    /// The same tensors and metadata give the same bytes, whatever order the metadata map
+    /// iterates in.
+    #[test]
+    fn same_tensors_and_metadata_give_the_same_bytes() {
+        let entries: Vec<(String, String)> = (0..24)
+            .map(|i| (format!("key{i}"), format!("value {i}")))
+            .chain([("format".to_string(), "t/1".to_string())])
+            .collect();
+        let forward: HashMap<String, String> = entries.iter().cloned().collect();
+        let backward: HashMap<String, String> = entries.iter().rev().cloned().collect();
+        let t: Vec<NamedTensor> = vec![
+            ("b".into(), vec![2], vec![1.5, -2.0]),
+            ("a".into(), vec![1], vec![0.25]),
+        ];
+        let x = serialize(&t, &forward, Dtype::F32).unwrap();
+        let y = serialize(&t, &backward, Dtype::F32).unwrap();
+        assert_eq!(x, y);
+        let w = crate::weights::WeightsFile::parse(&x, "mem", "t/1").unwrap();
+        assert_eq!(w.text("key7"), "value 7");
+        assert_eq!(w.tensor("b", &[2]).unwrap(), vec![1.5, -2.0]);
+        let header_len = u64::from_le_bytes(x[..8].try_into().unwrap());
+        assert_eq!(header_len % 8, 0);
     }
 
     #[test]
