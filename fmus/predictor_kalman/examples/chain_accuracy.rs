@@ -8,7 +8,9 @@
 //! noisy samples and noisy + Eq. 21, noise 0.2 × the record's std per sample, and noisy + Eq. 21
 //! with `target` = 1 (scored against the motion through Eq. 21 without the noise). Scored on
 //! t = 900 … 1950 s (the estimated-spectrum variants hold 900 s of input before they are ready),
-//! nRMSE = RMSE / STD of the clean signal (of the filtered one with `target` = 1), heave and pitch. The predictors run through their
+//! nRMSE = RMSE / STD of the clean signal (of the filtered one with `target` = 1), heave and pitch.
+//! The Kalman predictor with the preset (`spectrum` = 0), the Welch-estimated (1) and the
+//! fitted-sea (2) spectrum. The predictors run through their
 //! FMU code (`PredictorFmu::sample`), one instance per horizon.
 
 use predictor_common::testing::{chain_settings, instantiate};
@@ -154,6 +156,7 @@ fn main() {
             let est_w = [(w + 4, 1.0)];
             let preset_k = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
             let est_k = [(w + 3, 1.0)];
+            let sea_k = [(w + 3, 2.0)];
             let mut rows: Vec<(String, Vec<[f64; 2]>, f64)> = vec![];
             let mut add = |label: &str, f: &dyn Fn(f64) -> ([f64; 2], f64)| {
                 let r: Vec<([f64; 2], f64)> = horizons.iter().map(|h| f(*h)).collect();
@@ -171,6 +174,9 @@ fn main() {
             });
             add("Kalman, estimated spectrum", &|h| {
                 run::<Kalman>(&est_k, &chain, &inputs, truth, h)
+            });
+            add("Kalman, fitted sea", &|h| {
+                run::<Kalman>(&sea_k, &chain, &inputs, truth, h)
             });
             add("persistence", &|h| {
                 run::<Persistence>(&[], &InputChain::CLEAN, &inputs, truth, h)

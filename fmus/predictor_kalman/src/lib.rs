@@ -13,6 +13,7 @@
 )]
 
 pub mod model;
+pub mod sea_fit;
 
 use fmi2_export::table::Var;
 use fmi2_export::{InstantiateContext, ModelError};
@@ -21,7 +22,9 @@ use predictor_common::shaping::{notch_parameters, Notch};
 use predictor_common::{
     assumed_sea_parameters, numbered, parameter, Config, InputChain, Predictor, PredictorFmu,
 };
-use predictor_wiener::{estimate::estimate_spectrum, spectrum_parameters, ResponseSpectrum};
+use predictor_wiener::{
+    estimate::estimate_spectrum_segments, spectrum_parameters, ResponseSpectrum,
+};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use serde::{Deserialize, Serialize};
@@ -32,11 +35,61 @@ pub const DEFAULT_RESONATORS: f64 = 32.0;
 pub const DEFAULT_BANDWIDTH: f64 = 1.2;
 /// Default settling time before `ready` [s] (the filter starts from a zero state).
 pub const DEFAULT_SETTLE_S: f64 = 30.0;
+/// Welch segment of the estimated spectrum (`spectrum` = 1) [samples], 50 % overlap: twice
+/// `predictor_wiener`'s, as the narrow band models want the finer resolution (chosen on the
+/// validation sea Hs 2.5 m / Tp 11 s, README.md).
+pub const WELCH_SEGMENT: usize = 4096;
 /// Samples the filter re-runs over after a refit of the estimated spectrum.
 pub const RERUN_S: f64 = 300.0;
 
-/// Where the model's spectrum comes from (parameter `spectrum`, as in `predictor_wiener`).
-pub use predictor_wiener::SpectrumSource;
+/// Where the model's spectrum comes from (parameter `spectrum`): 0 and 1 as in
+/// `predictor_wiener`, and 2, the JONSWAP sea fitted to the input through the RAOs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum SpectrumSource {
+    /// JONSWAP(`hs`, `tp`, `gamma`) × the barge RAOs, fixed at initialization.
+    #[default]
+    Preset,
+    /// Welch's estimate of the input ([`estimate_spectrum_segments`], [`WELCH_SEGMENT`]) over the
+    /// last `estimate_length`, refitted every `refit_period`.
+    Estimated,
+    /// The JONSWAP sea whose response through the RAOs and the chain best explains the input's
+    /// periodogram over the last `estimate_length` ([`sea_fit::fit_sea`]), refitted every
+    /// `refit_period`.
+    FittedSea,
+}
+
+impl SpectrumSource {
+    /// The source the parameter `spectrum` selects.
+    pub fn from_parameter(spectrum: f64) -> Result<Self, ModelError> {
+        match spectrum {
+            0.0 => Ok(SpectrumSource::Preset),
+            1.0 => Ok(SpectrumSource::Estimated),
+            2.0 => Ok(SpectrumSource::FittedSea),
+            x => Err(ModelError::Error(format!(
+                "spectrum: expected 0 (JONSWAP preset), 1 (estimated from the input) or 2 (JONSWAP sea fitted to the input), found {x}"
+            ))),
+        }
+    }
+}
+
+/// The parameters `spectrum`, `estimate_length`, `refit_period` of `predictor_wiener`, with
+/// `spectrum` = 2 (the fitted sea) added.
+fn source_parameters() -> [Var<Parameters>; 3] {
+    let [_, length, refit] = spectrum_parameters::<Parameters>(
+        |p| &mut p.spectrum,
+        |p| &mut p.estimate_length_s,
+        |p| &mut p.refit_period_s,
+    );
+    [
+        parameter::<Parameters>("spectrum")
+            .start(0.0)
+            .range(0.0, 2.0)
+            .bind_f64(|p| &mut p.spectrum)
+            .describe("0: JONSWAP(hs, tp, gamma) x RAOs; 1: estimated from the input (Welch over estimate_length, refitted every refit_period; not ready before); 2: the JONSWAP sea fitted to the input's periodogram through the RAOs (over estimate_length, refitted every refit_period)"),
+        length,
+        refit,
+    ]
+}
 
 /// Values of the Kalman predictor's own parameters ([`Kalman::extra_parameters`]).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -45,7 +98,7 @@ pub struct Parameters {
     pub hs_m: f64,
     pub tp_s: f64,
     pub gamma: f64,
-    /// `spectrum`: 0 preset, 1 estimated ([`SpectrumSource::from_parameter`]).
+    /// `spectrum`: 0 preset, 1 estimated, 2 fitted sea ([`SpectrumSource::from_parameter`]).
     pub spectrum: f64,
     /// `estimate_length` [s].
     pub estimate_length_s: f64,
@@ -150,11 +203,7 @@ impl Predictor for Kalman {
                 |p| &mut p.gamma,
             )
             .into_iter()
-            .chain(spectrum_parameters::<Parameters>(
-                |p| &mut p.spectrum,
-                |p| &mut p.estimate_length_s,
-                |p| &mut p.refit_period_s,
-            ))
+            .chain(source_parameters())
             .chain(model_parameters())
             .chain(notch_parameters::<Parameters>(
                 |p| &mut p.notch_omega,
@@ -204,14 +253,14 @@ impl Predictor for Kalman {
                 },
                 &RaoTable::embedded_default(),
             )),
-            SpectrumSource::Estimated => Ok(()),
+            SpectrumSource::Estimated | SpectrumSource::FittedSea => Ok(()),
         }
     }
 
     fn history_len(&self) -> usize {
         match self.source {
             SpectrumSource::Preset => self.settle,
-            SpectrumSource::Estimated => self.est_len.max(self.settle),
+            SpectrumSource::Estimated | SpectrumSource::FittedSea => self.est_len.max(self.settle),
         }
     }
 
@@ -223,15 +272,24 @@ impl Predictor for Kalman {
     }
 
     fn predict(&mut self, window: &[[f64; 2]], _horizon_s: f64) -> Result<[f64; 2], ModelError> {
-        if self.source == SpectrumSource::Estimated
+        if self.source != SpectrumSource::Preset
             && (self.filter.is_none() || self.since_fit >= self.refit_every)
         {
-            let rs = estimate_spectrum(window, self.dt_s, &self.chain).ok_or_else(|| {
+            let short = || {
                 ModelError::Error(format!(
-                    "predictor_kalman: spectrum estimate needs at least 256 samples, has {}",
+                    "predictor_kalman: spectrum estimate needs at least 256 samples of motion, has {}",
                     window.len()
                 ))
-            })?;
+            };
+            let rs = if self.source == SpectrumSource::FittedSea {
+                let rao = RaoTable::embedded_default();
+                let sea =
+                    sea_fit::fit_sea(window, self.dt_s, &self.chain, &rao).ok_or_else(short)?;
+                ResponseSpectrum::new(&sea, &rao)
+            } else {
+                estimate_spectrum_segments(window, self.dt_s, &self.chain, WELCH_SEGMENT, 2)
+                    .ok_or_else(short)?
+            };
             self.build(&rs)?;
             // The new model's state: re-run the filter over the recent input.
             let rerun = ((RERUN_S / self.dt_s).round() as usize).min(window.len());

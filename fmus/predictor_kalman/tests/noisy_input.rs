@@ -125,6 +125,21 @@ fn bad_stages_is_refused_naming_it() {
     }
 }
 
+/// `spectrum` takes 0, 1 or 2: 3 is refused at initialization, naming it.
+#[test]
+fn spectrum_beyond_the_fitted_sea_is_refused_naming_it() {
+    let spectrum = predictor_common::vr::FIRST_EXTRA
+        + Kalman::extra_parameters()
+            .iter()
+            .position(|p| p.name == "spectrum")
+            .unwrap() as u32;
+    match instantiate::<Kalman>(None, 1.0, &[(spectrum, 3.0)]) {
+        Err(fmi2_export::ModelError::Error(m)) => assert!(m.contains("spectrum"), "{m}"),
+        other => panic!("accepted: {:?}", other.map(|_| ())),
+    }
+    assert!(instantiate::<Kalman>(None, 1.0, &[(spectrum, 2.0)]).is_ok());
+}
+
 /// The filtered target has the sensor's timing (the value at t_k holds the motion up to
 /// k − 1, `apply_chain`): on noise-free Eq. 21 input the prediction of the filtered motion
 /// 0.5 s ahead is near exact against that sequence, and a sample off either way is far worse.
@@ -172,12 +187,24 @@ fn estimated_rmse(
     truth: &[[f64; 2]],
     h_s: f64,
 ) -> [f64; 2] {
+    source_rmse(1.0, chain, inputs, truth, h_s)
+}
+
+/// Prediction RMSE at horizon `h_s` of the Kalman predictor with the spectrum source
+/// `spectrum` (1 Welch, 2 the fitted sea), scored once it is ready.
+fn source_rmse(
+    spectrum_value: f64,
+    chain: &InputChain,
+    inputs: &[[f64; 2]],
+    truth: &[[f64; 2]],
+    h_s: f64,
+) -> [f64; 2] {
     let spectrum = predictor_common::vr::FIRST_EXTRA
         + Kalman::extra_parameters()
             .iter()
             .position(|p| p.name == "spectrum")
             .unwrap() as u32;
-    let mut extra = vec![(spectrum, 1.0)];
+    let mut extra = vec![(spectrum, spectrum_value)];
     extra.extend(chain_settings(chain));
     let (mut m, _) = instantiate::<Kalman>(None, h_s, &extra).unwrap();
     let k = (h_s / 0.1f64).round() as usize;
@@ -237,6 +264,61 @@ fn predicts_the_filtered_motion_with_the_estimated_spectrum() {
             kal[a],
             motion[a],
             opt[a]
+        );
+    }
+}
+
+/// With the sea fitted to the input (`spectrum` = 2), on noisy, filtered input of a sea it was
+/// not told, the prediction 2 s ahead beats persistence by far, comes within 1.1× of the
+/// noise-aware optimum (the Wiener predictor with the true spectrum, scored on the same
+/// samples) and is no worse than with the Welch estimate (`spectrum` = 1).
+#[test]
+fn fitted_sea_comes_near_the_optimum_on_noisy_filtered_input() {
+    let sea = SeaState {
+        hs_m: 2.5,
+        tp_s: 11.0,
+        gamma: 3.3,
+    };
+    let rao = RaoTable::embedded_default();
+    let s = generate(&sea, &rao, 9007, 1500.0, 0.1);
+    let truth = s.motion();
+    let chain = InputChain {
+        noise_std: [0.05, 0.002],
+        eq21: true,
+        omega_n: 0.8,
+        target_filtered: false,
+    };
+    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, 0.1, 83);
+    let h = 2.0;
+    let fitted = source_rmse(2.0, &chain, &inputs, &truth, h);
+    let welch = source_rmse(1.0, &chain, &inputs, &truth, h);
+    // Scored from the same sample as the estimated variants (ready after 900 s).
+    let ready = 9000;
+    let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &truth, h, ready);
+    let w = predictor_common::vr::FIRST_EXTRA;
+    let mut extra = vec![(w, sea.hs_m), (w + 1, sea.tp_s), (w + 2, sea.gamma)];
+    extra.extend(chain_settings(&chain));
+    let (mut opt_fmu, _) = instantiate::<Wiener>(None, h, &extra).unwrap();
+    let k = (h / 0.1f64).round() as usize;
+    let (mut se, mut n) = ([0.0; 2], 0.0);
+    for (t, u) in inputs.iter().enumerate() {
+        let (p, _) = opt_fmu.sample(*u).unwrap();
+        if let (true, Some(x)) = (t >= ready, truth.get(t + k)) {
+            for a in 0..2 {
+                se[a] += (p[a] - x[a]).powi(2);
+            }
+            n += 1.0;
+        }
+    }
+    let opt = se.map(|v| (v / n).sqrt());
+    for a in 0..2 {
+        assert!(
+            fitted[a] < 0.3 * per[a] && fitted[a] < 1.1 * opt[a] && fitted[a] <= welch[a],
+            "ch {a}: fitted sea {} vs persistence {}, optimum {}, Welch {}",
+            fitted[a],
+            per[a],
+            opt[a],
+            welch[a]
         );
     }
 }

@@ -33,11 +33,23 @@ pub fn estimate_spectrum(
     dt_s: f64,
     chain: &InputChain,
 ) -> Option<ResponseSpectrum> {
-    let l = SEGMENT.min(inputs.len());
+    estimate_spectrum_segments(inputs, dt_s, chain, SEGMENT, 2)
+}
+
+/// [`estimate_spectrum`] with Welch segments of `segment` samples (at most the record), each
+/// `1/hop_divisor` of a segment after the last (2: 50 % overlap).
+pub fn estimate_spectrum_segments(
+    inputs: &[[f64; 2]],
+    dt_s: f64,
+    chain: &InputChain,
+    segment: usize,
+    hop_divisor: usize,
+) -> Option<ResponseSpectrum> {
+    let l = segment.min(inputs.len());
     if l < 256 {
         return None;
     }
-    let hop = l / 2;
+    let hop = l / hop_divisor.max(1);
     let n_seg = (inputs.len() - l) / hop + 1;
     let d_omega_bin = 2.0 * std::f64::consts::PI / (l as f64 * dt_s);
     let k_max = ((OMEGA_MAX / d_omega_bin).ceil() as usize).max(2);
