@@ -6,15 +6,16 @@
 //!
 //! `cargo run --release -p predictor_kalman --example bimodal_sea`
 
-use predictor_common::testing::{chain_settings, instantiate};
-use predictor_common::{vr, InputChain};
+mod common;
+
+use common::{noisy_chain, rms, run, DT};
+use predictor_common::vr;
 use predictor_kalman::Kalman;
 use predictor_wiener::{chain::apply_chain, wiener_weights_chain, ResponseSpectrum};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
 use seakeeping::synth::generate;
-const DT: f64 = 0.1;
-const FIRST: usize = 9000;
+
 fn main() {
     let rao = RaoTable::embedded_default();
     let a = SeaState {
@@ -53,17 +54,11 @@ fn main() {
     });
     let rs = ResponseSpectrum::from_products(ra.omega().to_vec(), prod);
     let truth: Vec<[f64; 2]> = heave.iter().zip(&pitch).map(|(a, b)| [*a, *b]).collect();
-    let sd = [0, 1]
-        .map(|c| (truth.iter().map(|x| x[c] * x[c]).sum::<f64>() / truth.len() as f64).sqrt());
+    let sd = rms(&truth);
     let noise = [0.2 * sd[0], 0.2 * sd[1]];
     let w = vr::FIRST_EXTRA;
     for eq21 in [false, true] {
-        let chain = InputChain {
-            noise_std: noise,
-            eq21,
-            omega_n: 0.8,
-            target_filtered: false,
-        };
+        let chain = noisy_chain(noise, eq21);
         let inputs = apply_chain(&heave, &pitch, &chain, DT, 6363);
         for h in [1.0, 3.0, 5.0] {
             let opt = wiener_weights_chain(&rs, &chain, 300, DT, h, true)
@@ -75,21 +70,7 @@ fn main() {
                 opt[1] / sd[1]
             );
             for (label, sp) in [("welch", 1.0), ("fitted", 2.0)] {
-                let mut e = vec![(w + 3, sp)];
-                e.extend(chain_settings(&chain));
-                let (mut m, _) = instantiate::<Kalman>(None, h, &e).unwrap();
-                let k = (h / DT).round() as usize;
-                let (mut se, mut n) = ([0.0; 2], 0.0);
-                for (t, u) in inputs.iter().enumerate() {
-                    let (p, _) = m.sample(*u).unwrap();
-                    if t >= FIRST && t + k < truth.len() && t + 50 < truth.len() {
-                        for c in 0..2 {
-                            se[c] += (p[c] - truth[t + k][c]).powi(2);
-                        }
-                        n += 1.0;
-                    }
-                }
-                let r = [0, 1].map(|c| (se[c] / n).sqrt() / opt[c]);
+                let (r, _) = run::<Kalman>(&[(w + 3, sp)], &chain, &inputs, &truth, h, opt);
                 line += &format!(" | {label} {:.2}x/{:.2}x", r[0], r[1]);
             }
             println!("{line}");

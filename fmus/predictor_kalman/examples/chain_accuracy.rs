@@ -13,49 +13,15 @@
 //! fitted-sea (2) spectrum. The predictors run through their
 //! FMU code (`PredictorFmu::sample`), one instance per horizon.
 
-use predictor_common::testing::{chain_settings, instantiate};
-use predictor_common::{vr, InputChain, Persistence, Predictor};
+mod common;
+
+use common::{noisy_chain, record, rms, run, std_dev, DT};
+use predictor_common::{vr, InputChain, Persistence};
 use predictor_kalman::Kalman;
 use predictor_wiener::{chain::apply_chain, Wiener};
 use seakeeping::rao::RaoTable;
-use seakeeping::sea::SeaState;
-use seakeeping::synth::generate;
-use std::time::Instant;
 
-const DT: f64 = 0.1;
 const HORIZONS: [f64; 6] = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0];
-const FIRST: usize = 9000;
-
-fn run<P: Predictor>(
-    extra: &[(u32, f64)],
-    chain: &InputChain,
-    inputs: &[[f64; 2]],
-    truth: &[[f64; 2]],
-    h: f64,
-) -> ([f64; 2], f64) {
-    let mut e = extra.to_vec();
-    e.extend(chain_settings(chain));
-    let (mut m, _) = instantiate::<P>(None, h, &e).expect("instantiate");
-    let k = (h / DT).round() as usize;
-    let (mut se, mut n) = ([0.0; 2], 0.0);
-    let t0 = Instant::now();
-    for (t, u) in inputs.iter().enumerate() {
-        let (p, _) = m.sample(*u).expect("sample");
-        if t >= FIRST && t + k < truth.len() && t + 50 < truth.len() {
-            for a in 0..2 {
-                se[a] += (p[a] - truth[t + k][a]).powi(2);
-            }
-            n += 1.0;
-        }
-    }
-    let us = t0.elapsed().as_secs_f64() * 1e6 / inputs.len() as f64;
-    let sd = [0, 1].map(|a| {
-        let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
-        let mu = v.iter().sum::<f64>() / v.len() as f64;
-        (v.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
-    });
-    ([0, 1].map(|a| (se[a] / n).sqrt() / sd[a]), us)
-}
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
@@ -72,50 +38,19 @@ fn main() {
     let horizons: &[f64] = if quick { &[0.5, 3.0] } else { &HORIZONS };
     let w = vr::FIRST_EXTRA;
     for &(hs, tp, seed, label) in seas {
-        let sea = SeaState {
-            hs_m: hs,
-            tp_s: tp,
-            gamma: 3.3,
-        };
-        let s = generate(&sea, &rao, seed, 2000.0, DT);
-        let truth: Vec<[f64; 2]> = s
-            .heave_m
-            .iter()
-            .zip(&s.pitch_rad)
-            .map(|(a, b)| [*a, *b])
-            .collect();
-        let sd = [0, 1].map(|a| {
-            let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
-            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
-        });
+        let s = record(&rao, hs, tp, seed);
+        let truth = s.motion();
+        let sd = rms(&truth);
         let noise = [0.2 * sd[0], 0.2 * sd[1]];
         let chains = [
             ("clean", InputChain::CLEAN),
-            (
-                "noisy",
-                InputChain {
-                    noise_std: noise,
-                    eq21: false,
-                    omega_n: 0.8,
-                    target_filtered: false,
-                },
-            ),
-            (
-                "noisy_eq21",
-                InputChain {
-                    noise_std: noise,
-                    eq21: true,
-                    omega_n: 0.8,
-                    target_filtered: false,
-                },
-            ),
+            ("noisy", noisy_chain(noise, false)),
+            ("noisy_eq21", noisy_chain(noise, true)),
             (
                 "noisy_eq21, target 1",
                 InputChain {
-                    noise_std: noise,
-                    eq21: true,
-                    omega_n: 0.8,
                     target_filtered: true,
+                    ..noisy_chain(noise, true)
                 },
             ),
         ];
@@ -123,12 +58,7 @@ fn main() {
         let filtered_truth = apply_chain(
             &s.heave_m,
             &s.pitch_rad,
-            &InputChain {
-                noise_std: [0.0; 2],
-                eq21: true,
-                omega_n: 0.8,
-                target_filtered: false,
-            },
+            &noisy_chain([0.0; 2], true),
             DT,
             0,
         );
@@ -152,6 +82,7 @@ fn main() {
             } else {
                 &truth
             };
+            let scale = std_dev(truth);
             let preset_w = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
             let est_w = [(w + 4, 1.0)];
             let preset_k = [(w, hs), (w + 1, tp), (w + 2, 3.3)];
@@ -164,22 +95,22 @@ fn main() {
                 rows.push((label.to_string(), r.into_iter().map(|x| x.0).collect(), us));
             };
             add("optimum (Wiener, true spectrum)", &|h| {
-                run::<Wiener>(&preset_w, &chain, &inputs, truth, h)
+                run::<Wiener>(&preset_w, &chain, &inputs, truth, h, scale)
             });
             add("Wiener, estimated spectrum", &|h| {
-                run::<Wiener>(&est_w, &chain, &inputs, truth, h)
+                run::<Wiener>(&est_w, &chain, &inputs, truth, h, scale)
             });
             add("Kalman, true spectrum", &|h| {
-                run::<Kalman>(&preset_k, &chain, &inputs, truth, h)
+                run::<Kalman>(&preset_k, &chain, &inputs, truth, h, scale)
             });
             add("Kalman, estimated spectrum", &|h| {
-                run::<Kalman>(&est_k, &chain, &inputs, truth, h)
+                run::<Kalman>(&est_k, &chain, &inputs, truth, h, scale)
             });
             add("Kalman, fitted sea", &|h| {
-                run::<Kalman>(&sea_k, &chain, &inputs, truth, h)
+                run::<Kalman>(&sea_k, &chain, &inputs, truth, h, scale)
             });
             add("persistence", &|h| {
-                run::<Persistence>(&[], &InputChain::CLEAN, &inputs, truth, h)
+                run::<Persistence>(&[], &InputChain::CLEAN, &inputs, truth, h, scale)
             });
             let opt = rows[0].1.clone();
             for (label, r, us) in &rows {

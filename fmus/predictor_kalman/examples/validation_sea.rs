@@ -7,46 +7,15 @@
 //! (the first argument: `v` the validation sea, `e` `chain_accuracy`'s three seas; then
 //! `label:k=value,...`, k the index of the parameter after the contract's).
 
-use predictor_common::testing::{chain_settings, instantiate};
-use predictor_common::{vr, InputChain, Predictor};
+mod common;
+
+use common::{noisy_chain, record, rms, run, std_dev, DT};
+use predictor_common::vr;
 use predictor_kalman::Kalman;
 use predictor_wiener::{chain::apply_chain, Wiener};
 use seakeeping::rao::RaoTable;
-use seakeeping::sea::SeaState;
-use seakeeping::synth::generate;
 use std::time::Instant;
-const DT: f64 = 0.1;
-const FIRST: usize = 9000;
-fn run<P: Predictor>(
-    extra: &[(u32, f64)],
-    chain: &InputChain,
-    inputs: &[[f64; 2]],
-    truth: &[[f64; 2]],
-    h: f64,
-) -> ([f64; 2], f64) {
-    let mut e = extra.to_vec();
-    e.extend(chain_settings(chain));
-    let (mut m, _) = instantiate::<P>(None, h, &e).expect("instantiate");
-    let k = (h / DT).round() as usize;
-    let (mut se, mut n) = ([0.0; 2], 0.0);
-    let t0 = Instant::now();
-    for (t, u) in inputs.iter().enumerate() {
-        let (p, _) = m.sample(*u).expect("sample");
-        if t >= FIRST && t + k < truth.len() && t + 50 < truth.len() {
-            for a in 0..2 {
-                se[a] += (p[a] - truth[t + k][a]).powi(2);
-            }
-            n += 1.0;
-        }
-    }
-    let us = t0.elapsed().as_secs_f64() * 1e6 / inputs.len() as f64;
-    let sd = [0, 1].map(|a| {
-        let v: Vec<f64> = truth.iter().map(|x| x[a]).collect();
-        let mu = v.iter().sum::<f64>() / v.len() as f64;
-        (v.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
-    });
-    ([0, 1].map(|a| (se[a] / n).sqrt() / sd[a]), us)
-}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let seaspec = &args[0]; // e.g. "v" or "e" or "ve"
@@ -83,33 +52,13 @@ fn main() {
     let hz = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0];
     let w = vr::FIRST_EXTRA;
     for (hs, tp, seed) in seas {
-        let s = generate(
-            &SeaState {
-                hs_m: hs,
-                tp_s: tp,
-                gamma: 3.3,
-            },
-            &rao,
-            seed,
-            2000.0,
-            DT,
-        );
-        let truth: Vec<[f64; 2]> = s
-            .heave_m
-            .iter()
-            .zip(&s.pitch_rad)
-            .map(|(a, b)| [*a, *b])
-            .collect();
-        let sd = [0, 1]
-            .map(|a| (truth.iter().map(|x| x[a] * x[a]).sum::<f64>() / truth.len() as f64).sqrt());
+        let s = record(&rao, hs, tp, seed);
+        let truth = s.motion();
+        let sd = rms(&truth);
+        let scale = std_dev(&truth);
         let noise = [0.2 * sd[0], 0.2 * sd[1]];
         for eq21 in [false, true] {
-            let chain = InputChain {
-                noise_std: noise,
-                eq21,
-                omega_n: 0.8,
-                target_filtered: false,
-            };
+            let chain = noisy_chain(noise, eq21);
             let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &chain, DT, seed + 7);
             let opt: Vec<[f64; 2]> = hz
                 .iter()
@@ -120,6 +69,7 @@ fn main() {
                         &inputs,
                         &truth,
                         *h,
+                        scale,
                     )
                     .0
                 })
@@ -128,7 +78,7 @@ fn main() {
                 let t0 = Instant::now();
                 let r: Vec<([f64; 2], f64)> = hz
                     .iter()
-                    .map(|h| run::<Kalman>(ex, &chain, &inputs, &truth, *h))
+                    .map(|h| run::<Kalman>(ex, &chain, &inputs, &truth, *h, scale))
                     .collect();
                 let el = t0.elapsed().as_secs_f64();
                 let rat: Vec<[f64; 2]> = r

@@ -19,7 +19,7 @@
 #![allow(clippy::indexing_slicing)]
 
 use predictor_common::InputChain;
-use predictor_wiener::estimate::{OMEGA_MAX, OMEGA_MIN};
+use predictor_wiener::estimate::{windowed_dft, OMEGA_MAX, OMEGA_MIN};
 use predictor_wiener::ChainModel;
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::{jonswap_normalisation, SeaState};
@@ -138,19 +138,7 @@ pub fn fit_sea(
     let omega: Vec<f64> = (k0..=k1).map(|k| k as f64 * d_omega).collect();
     let mut p = [vec![], vec![]];
     for w in &omega {
-        let (ds, dc) = (w * dt_s).sin_cos();
-        let (mut s, mut c) = (0.0f64, 1.0f64);
-        let mut xs = [(0.0, 0.0); 2];
-        for (t, u) in inputs.iter().enumerate() {
-            for ch in 0..2 {
-                let v = win[t] * (u[ch] - mean[ch]);
-                xs[ch].0 += v * c;
-                xs[ch].1 += v * s;
-            }
-            let c2 = c * dc - s * ds;
-            s = s * dc + c * ds;
-            c = c2;
-        }
+        let xs = windowed_dft(inputs, &win, mean, *w, dt_s);
         for ch in 0..2 {
             p[ch].push((xs[ch].0.powi(2) + xs[ch].1.powi(2)) * dt_s / (pi * sw2));
         }

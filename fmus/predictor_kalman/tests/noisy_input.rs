@@ -5,7 +5,7 @@
 use predictor_common::testing::{chain_rmse, chain_settings, instantiate};
 use predictor_common::{InputChain, Persistence, Predictor};
 use predictor_kalman::Kalman;
-use predictor_wiener::chain::apply_chain;
+use predictor_wiener::chain::{apply_chain, FilteredTargetRecord};
 use predictor_wiener::{wiener_weights_chain, ResponseSpectrum, Wiener};
 use seakeeping::rao::RaoTable;
 use seakeeping::sea::SeaState;
@@ -61,34 +61,13 @@ fn beats_persistence_on_noisy_filtered_input() {
 /// better than its own prediction of the true motion scored against the filtered one.
 #[test]
 fn predicts_the_filtered_motion_when_its_target_says_so() {
-    let sea = SeaState {
-        hs_m: 3.0,
-        tp_s: 12.0,
-        gamma: 3.3,
-    };
-    let rao = RaoTable::embedded_default();
-    let s = generate(&sea, &rao, 9003, 1500.0, 0.1);
-    let motion_target = InputChain {
-        noise_std: [0.063, 0.00239],
-        eq21: true,
-        omega_n: 0.8,
-        target_filtered: false,
-    };
-    let filtered_target = InputChain {
-        target_filtered: true,
-        ..motion_target
-    };
-    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, 0.1, 79);
-    let noise_free = InputChain {
-        noise_std: [0.0; 2],
-        ..motion_target
-    };
-    let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, 0.1, 0);
+    let r = FilteredTargetRecord::test_sea(9003, 1500.0, 79);
     let h = 3.0;
-    let kal = chain_rmse::<Kalman>(&filtered_target, &inputs, &filtered_truth, h, WARMUP);
-    let wie = chain_rmse::<Wiener>(&filtered_target, &inputs, &filtered_truth, h, WARMUP);
-    let motion = chain_rmse::<Kalman>(&motion_target, &inputs, &filtered_truth, h, WARMUP);
-    let per = chain_rmse::<Persistence>(&InputChain::CLEAN, &inputs, &filtered_truth, h, WARMUP);
+    let kal = chain_rmse::<Kalman>(&r.filtered_target, &r.inputs, &r.filtered_truth, h, WARMUP);
+    let wie = chain_rmse::<Wiener>(&r.filtered_target, &r.inputs, &r.filtered_truth, h, WARMUP);
+    let motion = chain_rmse::<Kalman>(&r.motion_target, &r.inputs, &r.filtered_truth, h, WARMUP);
+    let per =
+        chain_rmse::<Persistence>(&InputChain::CLEAN, &r.inputs, &r.filtered_truth, h, WARMUP);
     for a in 0..2 {
         assert!(
             kal[a] < per[a],
@@ -227,34 +206,12 @@ fn source_rmse(
 /// that knows the true spectrum.
 #[test]
 fn predicts_the_filtered_motion_with_the_estimated_spectrum() {
-    let sea = SeaState {
-        hs_m: 3.0,
-        tp_s: 12.0,
-        gamma: 3.3,
-    };
-    let rao = RaoTable::embedded_default();
-    let s = generate(&sea, &rao, 9005, 1500.0, 0.1);
-    let motion_target = InputChain {
-        noise_std: [0.063, 0.00239],
-        eq21: true,
-        omega_n: 0.8,
-        target_filtered: false,
-    };
-    let filtered_target = InputChain {
-        target_filtered: true,
-        ..motion_target
-    };
-    let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, 0.1, 81);
-    let noise_free = InputChain {
-        noise_std: [0.0; 2],
-        ..motion_target
-    };
-    let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, 0.1, 0);
+    let r = FilteredTargetRecord::test_sea(9005, 1500.0, 81);
     let h = 3.0;
-    let kal = estimated_rmse(&filtered_target, &inputs, &filtered_truth, h);
-    let motion = estimated_rmse(&motion_target, &inputs, &filtered_truth, h);
-    let rs = ResponseSpectrum::new(&sea, &rao);
-    let opt = wiener_weights_chain(&rs, &filtered_target, 300, 0.1, h, true)
+    let kal = estimated_rmse(&r.filtered_target, &r.inputs, &r.filtered_truth, h);
+    let motion = estimated_rmse(&r.motion_target, &r.inputs, &r.filtered_truth, h);
+    let rs = ResponseSpectrum::new(&r.sea, &r.rao);
+    let opt = wiener_weights_chain(&rs, &r.filtered_target, 300, 0.1, h, true)
         .unwrap()
         .error_std;
     for a in 0..2 {

@@ -7,6 +7,8 @@
 //! (Φ, Γ) = `sensor_filter::lowpass::transition` (exact discretisation).
 
 use predictor_common::InputChain;
+use seakeeping::rao::RaoTable;
+use seakeeping::sea::SeaState;
 use serde::{Deserialize, Serialize};
 
 /// Taps below this fraction of the largest are dropped (the filter decays as e^{−ωn t}).
@@ -116,6 +118,65 @@ pub fn apply_chain(
             }
         })
         .collect()
+}
+
+/// The record a filtered-target check needs: the test sea (Hs 3 m, Tp 12 s, γ 3.3) through the
+/// embedded RAOs, sampled at 0.1 s; the contract's noise (0.063 m, 0.00239 rad) and Eq. 21 at
+/// ω_n = 0.8 rad/s, with `target` = 0 and with `target` = 1; the inputs a predictor sees through
+/// that chain, and the truth of `target` = 1 (the motion through Eq. 21 without the noise).
+#[derive(Debug, Clone)]
+pub struct FilteredTargetRecord {
+    /// The sea the record is drawn from.
+    pub sea: SeaState,
+    /// The RAOs it went through.
+    pub rao: RaoTable,
+    /// The noisy + Eq. 21 chain with `target` = 0 (the true motion).
+    pub motion_target: InputChain,
+    /// The same chain with `target` = 1 (the motion through Eq. 21 without the noise).
+    pub filtered_target: InputChain,
+    /// The inputs through the chain ([`apply_chain`], noise stream `noise_seed`).
+    pub inputs: Vec<[f64; 2]>,
+    /// The noise-free chain output: the truth of `filtered_target`.
+    pub filtered_truth: Vec<[f64; 2]>,
+}
+
+impl FilteredTargetRecord {
+    /// `duration_s` of the test sea from synthesis seed `seed`, the inputs with noise stream
+    /// `noise_seed`.
+    pub fn test_sea(seed: u64, duration_s: f64, noise_seed: u64) -> Self {
+        let dt_s = 0.1;
+        let sea = SeaState {
+            hs_m: 3.0,
+            tp_s: 12.0,
+            gamma: 3.3,
+        };
+        let rao = RaoTable::embedded_default();
+        let s = seakeeping::synth::generate(&sea, &rao, seed, duration_s, dt_s);
+        let motion_target = InputChain {
+            noise_std: [0.063, 0.00239],
+            eq21: true,
+            omega_n: 0.8,
+            target_filtered: false,
+        };
+        let filtered_target = InputChain {
+            target_filtered: true,
+            ..motion_target
+        };
+        let inputs = apply_chain(&s.heave_m, &s.pitch_rad, &motion_target, dt_s, noise_seed);
+        let noise_free = InputChain {
+            noise_std: [0.0; 2],
+            ..motion_target
+        };
+        let filtered_truth = apply_chain(&s.heave_m, &s.pitch_rad, &noise_free, dt_s, 0);
+        FilteredTargetRecord {
+            sea,
+            rao,
+            motion_target,
+            filtered_target,
+            inputs,
+            filtered_truth,
+        }
+    }
 }
 
 #[cfg(test)]

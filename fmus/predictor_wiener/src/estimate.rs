@@ -26,6 +26,32 @@ pub const OMEGA_MAX: f64 = 1.6;
 /// Lowest frequency estimated [rad/s].
 pub const OMEGA_MIN: f64 = 0.15;
 
+/// Σ_t w_t (u_a(t) − mean_a) e^{iω tΔ} for both channels a of `x` (oldest first, sampled at
+/// `dt_s`), window `win` (as long as `x`), as (re, im); e^{iω tΔ} by the rotation recurrence.
+/// The one-frequency DFT of the Welch segments here and of the sea fit's periodogram.
+pub fn windowed_dft(
+    x: &[[f64; 2]],
+    win: &[f64],
+    mean: [f64; 2],
+    omega: f64,
+    dt_s: f64,
+) -> [(f64, f64); 2] {
+    let (ds, dc) = (omega * dt_s).sin_cos();
+    let (mut s, mut c) = (0.0f64, 1.0f64);
+    let mut xs = [(0.0, 0.0); 2];
+    for (u, w) in x.iter().zip(win) {
+        for ((acc, u_a), m_a) in xs.iter_mut().zip(u).zip(&mean) {
+            let v = w * (u_a - m_a);
+            acc.0 += v * c;
+            acc.1 += v * s;
+        }
+        let c2 = c * dc - s * ds;
+        s = s * dc + c * ds;
+        c = c2;
+    }
+    xs
+}
+
 /// The response spectrum of the clean motion estimated from `inputs` (oldest first, sampled at
 /// `dt_s`, through `chain`). `None` when the record holds fewer than one segment.
 pub fn estimate_spectrum(
@@ -67,20 +93,7 @@ pub fn estimate_spectrum_segments(
     for seg in 0..n_seg {
         let x = &tail[seg * hop..seg * hop + l];
         for (k, a) in acc.iter_mut().enumerate().skip(1) {
-            let w = k as f64 * d_omega_bin;
-            let (ds, dc) = (w * dt_s).sin_cos();
-            let (mut s, mut c) = (0.0f64, 1.0f64);
-            let mut xs = [(0.0, 0.0); 2];
-            for (t, u) in x.iter().enumerate() {
-                for ch in 0..2 {
-                    let v = win[t] * (u[ch] - mean[ch]);
-                    xs[ch].0 += v * c;
-                    xs[ch].1 += v * s;
-                }
-                let c2 = c * dc - s * ds;
-                s = s * dc + c * ds;
-                c = c2;
-            }
+            let xs = windowed_dft(x, &win, mean, k as f64 * d_omega_bin, dt_s);
             // X_a conj(X_b) for (0,0), (0,1), (1,1).
             for (q, (i, j)) in [(0, 0), (0, 1), (1, 1)].into_iter().enumerate() {
                 let (ar, ai) = xs[i];
