@@ -68,8 +68,8 @@ fn sorted_header(bytes: &[u8]) -> Result<Vec<u8>, WeightsError> {
     );
     let value: serde_json::Value = serde_json::from_slice(header)
         .map_err(|e| WeightsError(format!("serialise: header: {e}")))?;
-    let mut sorted = serde_json::to_vec(&value)
-        .map_err(|e| WeightsError(format!("serialise: header: {e}")))?;
+    let mut sorted =
+        serde_json::to_vec(&value).map_err(|e| WeightsError(format!("serialise: header: {e}")))?;
     while sorted.len() % 8 != 0 {
         sorted.push(b' ');
     }
