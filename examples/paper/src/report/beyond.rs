@@ -121,7 +121,7 @@ fn best_table(
         .min_by(|a, b| a.2.total_cmp(&b.2));
     let _ = writeln!(md);
     if let Some((k, h, s)) = &best {
-        let _ = writeln!(md, "**Best with noise: {k} at {h:.1} s, wreck heave STD {s:.4} m, {} against no compensation** (paper: {:.2} %).\n", ch(*s), pv::NOISY_PRED_3_HEAVE_PCT);
+        let _ = writeln!(md, "**Best with noise, without shaping: {k} at {h:.1} s, wreck heave STD {s:.4} m, {} against no compensation** (paper: {:.2} %; the loop-aware shaping goes further: \"Predictors in the loop\" below).\n", ch(*s), pv::NOISY_PRED_3_HEAVE_PCT);
     }
 }
 
