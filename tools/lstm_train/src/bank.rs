@@ -255,31 +255,48 @@ fn targets(y: &[[f64; 2]], t: usize, m: usize, out: &mut Vec<f64>) {
 /// Horizon points m of both networks.
 pub const HORIZON_STEPS: usize = 50;
 
-/// A streaming network with the bank and a zero read-out.
-pub fn stream_skeleton(cfg: &BankConfig, scale: [f64; 2], warmup: usize) -> Result<StreamNet> {
+/// The bank as an LSTM layer, and a first FC layer of `fc` ≥ 2H units whose first 2H pass h
+/// through a ReLU pair exactly (units i and H + i give ReLU(h_i) and ReLU(−h_i)).
+fn bank_core(cfg: &BankConfig, fc: usize) -> Result<LstmCore> {
     let h = cfg.hidden;
     let [w_ih, w_hh, b_ih, b_hh] = cfg.lstm_tensors()?;
-    let f = 2 * h;
-    let mut fc1_w = vec![0f32; f * h];
+    let mut fc1_w = vec![0f32; fc * h];
     for i in 0..h {
         fc1_w[i * h + i] = 1.0;
         fc1_w[(h + i) * h + i] = -1.0;
     }
+    Ok(LstmCore {
+        hidden: h,
+        fc,
+        horizon_steps: HORIZON_STEPS,
+        dt_s: DT_S,
+        trained_by: String::new(),
+        training: String::new(),
+        w_ih,
+        w_hh,
+        b_ih,
+        b_hh,
+        fc1_w,
+        fc1_b: vec![0.0; fc],
+    })
+}
+
+/// Write the read-out `r` (2m × H, on h) into the layer `w` (2m × `stride`) that follows the
+/// ReLU pair: weight r on ReLU(h_i) and −r on ReLU(−h_i), so the layer computes r·h.
+fn write_pair_readout(w: &mut [f32], stride: usize, r: &[f32], h: usize) {
+    for (k, rk) in r.chunks_exact(h).enumerate() {
+        for (i, v) in rk.iter().enumerate() {
+            w[k * stride + i] = *v;
+            w[k * stride + h + i] = -*v;
+        }
+    }
+}
+
+/// A streaming network with the bank and a zero read-out.
+pub fn stream_skeleton(cfg: &BankConfig, scale: [f64; 2], warmup: usize) -> Result<StreamNet> {
+    let f = 2 * cfg.hidden;
     Ok(StreamNet {
-        core: LstmCore {
-            hidden: h,
-            fc: f,
-            horizon_steps: HORIZON_STEPS,
-            dt_s: DT_S,
-            trained_by: String::new(),
-            training: String::new(),
-            w_ih,
-            w_hh,
-            b_ih,
-            b_hh,
-            fc1_w,
-            fc1_b: vec![0.0; f],
-        },
+        core: bank_core(cfg, f)?,
         warmup,
         scale: [scale[0] as f32, scale[1] as f32],
         fc2_w: vec![0.0; 2 * HORIZON_STEPS * f],
@@ -307,13 +324,7 @@ pub fn fit_stream(cfg: &BankConfig, data: &ChainData, warmup: usize) -> Result<S
         }
     }
     let (r, b) = ne.solve(cfg.ridge)?;
-    let f = 2 * h;
-    for k in 0..2 * m {
-        for i in 0..h {
-            net.fc2_w[k * f + i] = r[k * h + i];
-            net.fc2_w[k * f + h + i] = -r[k * h + i];
-        }
-    }
+    write_pair_readout(&mut net.fc2_w, 2 * h, &r, h);
     net.fc2_b = b;
     Ok(net)
 }
@@ -333,31 +344,12 @@ pub fn windowed_skeleton(
             2 * h
         );
     }
-    let [w_ih, w_hh, b_ih, b_hh] = cfg.lstm_tensors()?;
-    let mut fc1_w = vec![0f32; fc * h];
-    for i in 0..h {
-        fc1_w[i * h + i] = 1.0;
-        fc1_w[(h + i) * h + i] = -1.0;
-    }
     let mut fc2_w = vec![0f32; fc * fc];
     for i in 0..2 * h {
         fc2_w[i * fc + i] = 1.0;
     }
     Ok(LstmNet {
-        core: LstmCore {
-            hidden: h,
-            fc,
-            horizon_steps: HORIZON_STEPS,
-            dt_s: DT_S,
-            trained_by: String::new(),
-            training: String::new(),
-            w_ih,
-            w_hh,
-            b_ih,
-            b_hh,
-            fc1_w,
-            fc1_b: vec![0.0; fc],
-        },
+        core: bank_core(cfg, fc)?,
         window,
         scale,
         fc2_w,
@@ -406,12 +398,7 @@ pub fn fit_windowed(
         phase += 7;
     }
     let (r, b) = ne.solve(cfg.ridge)?;
-    for k in 0..2 * m {
-        for i in 0..h {
-            net.fc3_w[k * fc + i] = r[k * h + i];
-            net.fc3_w[k * fc + h + i] = -r[k * h + i];
-        }
-    }
+    write_pair_readout(&mut net.fc3_w, fc, &r, h);
     net.fc3_b = b;
     Ok(net)
 }
