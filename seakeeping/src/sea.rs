@@ -83,8 +83,9 @@ fn sigma(x: f64) -> f64 {
     }
 }
 
-/// Unnormalised JONSWAP in dimensionless form: S(ω)/(Hs² /ωp) with x = ω/ωp and C = 1.
-fn shape(x: f64, gamma: f64) -> f64 {
+/// Unnormalised JONSWAP in dimensionless form: S(ω)/(Hs² /ωp) with x = ω/ωp and C = 1
+/// (0 for x ≤ 0); S(ω) = C(γ) Hs² jonswap_shape(ω/ωp, γ) / ωp, C from [`jonswap_normalisation`].
+pub fn jonswap_shape(x: f64, gamma: f64) -> f64 {
     if !(x > 0.0) {
         return 0.0;
     }
@@ -98,7 +99,7 @@ fn shape(x: f64, gamma: f64) -> f64 {
 /// Pierson–Moskowitz part is (5/4)e^{−5u/4}/... and integrates to 1/16 exactly), composite
 /// Simpson on u ∈ [0, 48] with 48,000 intervals; the truncated tail is below e⁻⁶⁰.
 pub fn jonswap_normalisation(gamma: f64) -> f64 {
-    // ∫ shape(x) dx = ∫_0^∞ (5/64) e^{-5u/4} γ^{r(x(u))} du with x = u^{-1/4}.
+    // ∫ jonswap_shape(x) dx = ∫_0^∞ (5/64) e^{-5u/4} γ^{r(x(u))} du with x = u^{-1/4}.
     let f = |u: f64| -> f64 {
         if u <= 0.0 {
             return 5.0 / 64.0; // x → ∞: r → 0, γ^0 = 1
@@ -138,7 +139,7 @@ impl Jonswap {
     /// S(ω) [m² s/rad]; 0 for ω ≤ 0.
     pub fn density(&self, omega: f64) -> f64 {
         let wp = 2.0 * std::f64::consts::PI / self.sea.tp_s;
-        self.norm * self.sea.hs_m * self.sea.hs_m / wp * shape(omega / wp, self.sea.gamma)
+        self.norm * self.sea.hs_m * self.sea.hs_m / wp * jonswap_shape(omega / wp, self.sea.gamma)
     }
 }
 

@@ -22,22 +22,11 @@ use predictor_common::InputChain;
 use predictor_wiener::estimate::{windowed_dft, OMEGA_MAX, OMEGA_MIN};
 use predictor_wiener::ChainModel;
 use seakeeping::rao::RaoTable;
-use seakeeping::sea::{jonswap_normalisation, SeaState};
+use seakeeping::sea::{jonswap_normalisation, jonswap_shape as shape, SeaState};
 
 /// Bounds of the fitted peak period [s] and peak enhancement.
 pub const TP_RANGE: (f64, f64) = (3.0, 25.0);
 pub const GAMMA_RANGE: (f64, f64) = (1.0, 10.0);
-
-/// JONSWAP shape S(ω) ωp / (C Hs²) at x = ω/ωp (DNV-RP-C205, σ = 0.07 / 0.09).
-fn shape(x: f64, gamma: f64) -> f64 {
-    if !(x > 0.0) {
-        return 0.0;
-    }
-    let pm = 5.0 / 16.0 * x.powi(-5) * (-1.25 * x.powi(-4)).exp();
-    let s = if x <= 1.0 { 0.07 } else { 0.09 };
-    let r = (-(x - 1.0).powi(2) / (2.0 * s * s)).exp();
-    pm * gamma.powf(r)
-}
 
 /// The periodogram and what the model needs at its bins.
 struct Bins {
