@@ -240,6 +240,34 @@ mod tests {
             .0;
         assert!(e.contains("truncated"), "{e}");
     }
+
+    /// A set's chain and target come from its metadata; a target other than 0 or 1, or a tag
+    /// the entries contradict, is an error naming the file and the key.
+    #[test]
+    fn set_chain_reads_the_target_and_names_bad_entries() {
+        let meta = |tag: &str, target: &str| {
+            file(
+                &format!(
+                    "\"format\":\"x/1\",\"chain\":\"{tag}\",\"chain.noise_heave\":\"0.063\",\"chain.noise_pitch\":\"0.00239\",\"chain.input_filter\":\"1\",\"chain.omega_n\":\"0.8\"{target}"
+                ),
+                &[],
+            )
+        };
+        let chain = |b: &[u8]| WeightsFile::parse(b, "w.st", "x/1").unwrap().chain();
+        let b = meta("noisy_eq21_target_filtered", ",\"chain.target\":\"1\"");
+        assert!(chain(&b).unwrap().chain.predicts_filtered());
+        let b = meta("noisy_eq21", "");
+        assert!(!chain(&b).unwrap().chain.target_filtered);
+        let b = meta("noisy_eq21", ",\"chain.target\":\"2\"");
+        let e = chain(&b).unwrap_err().0;
+        assert!(
+            e.contains("w.st") && e.contains("'chain.target': expected 0 or 1"),
+            "{e}"
+        );
+        let b = meta("noisy_eq21", ",\"chain.target\":\"1\"");
+        let e = chain(&b).unwrap_err().0;
+        assert!(e.contains("metadata 'chain' is \"noisy_eq21\""), "{e}");
+    }
 }
 
 /// The input chain a weight set was fitted for, from its metadata: `chain` (tag, see
@@ -294,16 +322,20 @@ impl WeightsFile<'_> {
                     ))
                 })
         };
-        let target = if self.text("chain.target").is_empty() {
-            0.0
-        } else {
-            num("chain.target")?
+        let target = match self.text("chain.target").as_str() {
+            "" | "0" => false,
+            "1" => true,
+            other => {
+                return Err(WeightsError(format!(
+                    "{file}: metadata 'chain.target': expected 0 or 1, found {other:?}"
+                )))
+            }
         };
         let chain = crate::InputChain {
             noise_std: [num("chain.noise_heave")?, num("chain.noise_pitch")?],
             eq21: num("chain.input_filter")? == 1.0,
             omega_n: num("chain.omega_n")?,
-            target_filtered: target == 1.0,
+            target_filtered: target,
         };
         if chain.tag() != tag {
             return Err(WeightsError(format!(
