@@ -62,139 +62,144 @@ fn estimator(s: &CaseSpec) -> bool {
         .any(|(k, v)| k == "sensor.estimator" && v == "1")
 }
 
-/// A row of the chain table: predictor, input chain, group, system variant, a filter on the
-/// case, what limits it, and the chain of its ceiling (none where the row predicts no true
-/// motion from a declared chain: the oracle, the filtered target, the estimator's output; and
-/// for the notch rows, whose phase lag makes the horizon no longer the lead the loop sees).
-type Chain = (
-    &'static str,
-    &'static str,
-    &'static str,
-    Option<Variant>,
-    fn(&CaseSpec) -> bool,
-    &'static str,
-    Option<CeilingChain>,
-);
+/// A row of the chain table.
+struct Chain {
+    /// The predictor, as the table names it.
+    predictor: &'static str,
+    /// The input chain, as the table names it.
+    input: &'static str,
+    /// The case group and system variant the row's cases come from, and a filter on them.
+    group: &'static str,
+    variant: Option<Variant>,
+    cases: fn(&CaseSpec) -> bool,
+    /// What limits it.
+    limit: &'static str,
+    /// The chain of its ceiling: none where the row predicts no true motion from a declared
+    /// chain (the oracle, the filtered target, the estimator's output), and for the notch rows,
+    /// whose phase lag makes the horizon no longer the lead the loop sees.
+    ceiling: Option<CeilingChain>,
+}
 
 /// The rows of the chain table.
 const CHAINS: [Chain; 13] = [
-    (
-        "oracle (true motion, shifted)",
-        "clean",
-        "fig12",
-        None,
-        |_| true,
-        "the loop itself: hydraulics and sling dynamics",
-        None,
-    ),
-    (
-        "windowed LSTM",
-        "clean",
-        "fig13",
-        Some(Variant::NoiseFree),
-        |_| true,
-        "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
-        Some(CeilingChain::Clean),
-    ),
-    (
-        "Kalman",
-        "clean",
-        "own",
-        Some(Variant::NoiseFreeKalman),
-        |_| true,
-        "model error only (nRMSE ≈ 0.003 at 0.6 s)",
-        Some(CeilingChain::Clean),
-    ),
-    (
-        "windowed LSTM, filtered target (the paper's)",
-        "noise + Eq. 21",
-        "horizon_sweep",
-        Some(Variant::Noisy),
-        |_| true,
-        "it predicts the filtered signal: the filter's amplitude loss stays in the reference",
-        None,
-    ),
-    (
-        "AR",
-        "noise + Eq. 21",
-        "horizon_sweep",
-        Some(Variant::NoisyAr),
-        |_| true,
-        "fitted on clean motion: refuses a noisy chain",
-        Some(CeilingChain::NoisyEq21),
-    ),
-    (
-        "Wiener (noise-aware)",
-        "noise + Eq. 21",
-        "horizon_sweep",
-        Some(Variant::NoisyWiener),
-        |_| true,
-        "noise amplified by the loop near the sling resonance",
-        Some(CeilingChain::NoisyEq21),
-    ),
-    (
-        "Kalman",
-        "noise + Eq. 21",
-        "horizon_sweep",
-        Some(Variant::NoisyKalman),
-        |_| true,
-        "noise amplified by the loop near the sling resonance",
-        Some(CeilingChain::NoisyEq21),
-    ),
-    (
-        "Wiener (noise-aware) + notch",
-        "noise + Eq. 21",
-        "shaping",
-        Some(Variant::NoisyWiener),
-        |_| true,
-        "residual prediction error in the wave band; notch phase lag",
-        None,
-    ),
-    (
-        "Kalman + notch",
-        "noise + Eq. 21",
-        "shaping",
-        Some(Variant::NoisyKalman),
-        |_| true,
-        "residual prediction error in the wave band; notch phase lag",
-        None,
-    ),
-    (
-        "streaming LSTM, filtered target",
-        "noise + Eq. 21",
-        "swap",
-        Some(Variant::NoisyLstmStream),
-        |_| true,
-        "one horizon (3 s) run; as the windowed LSTM",
-        None,
-    ),
-    (
-        "windowed LSTM",
-        "Kalman estimator",
-        "estimator",
-        Some(Variant::Noisy),
-        estimator,
-        "clean weights on the estimator's residual",
-        None,
-    ),
-    (
-        "AR",
-        "Kalman estimator",
-        "estimator",
-        Some(Variant::NoisyAr),
-        estimator,
-        "the estimator's residual noise, iterated",
-        None,
-    ),
-    (
-        "Wiener",
-        "Kalman estimator",
-        "estimator",
-        Some(Variant::NoisyWiener),
-        estimator,
-        "the estimator's residual noise (declared clean)",
-        None,
-    ),
+    Chain {
+        predictor: "oracle (true motion, shifted)",
+        input: "clean",
+        group: "fig12",
+        variant: None,
+        cases: |_| true,
+        limit: "the loop itself: hydraulics and sling dynamics",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "windowed LSTM",
+        input: "clean",
+        group: "fig13",
+        variant: Some(Variant::NoiseFree),
+        cases: |_| true,
+        limit: "its accuracy (nRMSE ≫ the ceiling's at 0.6 s)",
+        ceiling: Some(CeilingChain::Clean),
+    },
+    Chain {
+        predictor: "Kalman",
+        input: "clean",
+        group: "own",
+        variant: Some(Variant::NoiseFreeKalman),
+        cases: |_| true,
+        limit: "model error only (nRMSE ≈ 0.003 at 0.6 s)",
+        ceiling: Some(CeilingChain::Clean),
+    },
+    Chain {
+        predictor: "windowed LSTM, filtered target (the paper's)",
+        input: "noise + Eq. 21",
+        group: "horizon_sweep",
+        variant: Some(Variant::Noisy),
+        cases: |_| true,
+        limit:
+            "it predicts the filtered signal: the filter's amplitude loss stays in the reference",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "AR",
+        input: "noise + Eq. 21",
+        group: "horizon_sweep",
+        variant: Some(Variant::NoisyAr),
+        cases: |_| true,
+        limit: "fitted on clean motion: refuses a noisy chain",
+        ceiling: Some(CeilingChain::NoisyEq21),
+    },
+    Chain {
+        predictor: "Wiener (noise-aware)",
+        input: "noise + Eq. 21",
+        group: "horizon_sweep",
+        variant: Some(Variant::NoisyWiener),
+        cases: |_| true,
+        limit: "noise amplified by the loop near the sling resonance",
+        ceiling: Some(CeilingChain::NoisyEq21),
+    },
+    Chain {
+        predictor: "Kalman",
+        input: "noise + Eq. 21",
+        group: "horizon_sweep",
+        variant: Some(Variant::NoisyKalman),
+        cases: |_| true,
+        limit: "noise amplified by the loop near the sling resonance",
+        ceiling: Some(CeilingChain::NoisyEq21),
+    },
+    Chain {
+        predictor: "Wiener (noise-aware) + notch",
+        input: "noise + Eq. 21",
+        group: "shaping",
+        variant: Some(Variant::NoisyWiener),
+        cases: |_| true,
+        limit: "residual prediction error in the wave band; notch phase lag",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "Kalman + notch",
+        input: "noise + Eq. 21",
+        group: "shaping",
+        variant: Some(Variant::NoisyKalman),
+        cases: |_| true,
+        limit: "residual prediction error in the wave band; notch phase lag",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "streaming LSTM, filtered target",
+        input: "noise + Eq. 21",
+        group: "swap",
+        variant: Some(Variant::NoisyLstmStream),
+        cases: |_| true,
+        limit: "one horizon (3 s) run; as the windowed LSTM",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "windowed LSTM",
+        input: "Kalman estimator",
+        group: "estimator",
+        variant: Some(Variant::Noisy),
+        cases: estimator,
+        limit: "clean weights on the estimator's residual",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "AR",
+        input: "Kalman estimator",
+        group: "estimator",
+        variant: Some(Variant::NoisyAr),
+        cases: estimator,
+        limit: "the estimator's residual noise, iterated",
+        ceiling: None,
+    },
+    Chain {
+        predictor: "Wiener",
+        input: "Kalman estimator",
+        group: "estimator",
+        variant: Some(Variant::NoisyWiener),
+        cases: estimator,
+        limit: "the estimator's residual noise (declared clean)",
+        ceiling: None,
+    },
 ];
 
 /// The reduction of the wreck heave STD against no compensation (`fig13_none`) [%].
@@ -289,7 +294,16 @@ fn chain_table(md: &mut String, results: &[CaseResult], red: &Reduction) {
     let _ = writeln!(md, "*Ceiling's error alone*: the reduction if the prediction error were the noise-aware ceiling's at the row's horizon and chain (nRMSE ε, `predictor_wiener`'s 30 s optimum for the test sea) and passed the loop unamplified, √(σ_oracle(h)² + (ε σ_barge)²) with σ_oracle(h) the oracle at lead h from Fig. 12 (`loop_ceiling`); the measured reduction falls short of it by what the loop adds to the error. Not given for the notch rows (the notch's phase lag makes the horizon differ from the lead the loop sees) nor where the row predicts no true motion from a declared chain.\n");
     let _ = writeln!(md, "| predictor | input chain | best horizon / lead (s) | wreck heave STD (m) | reduction | ceiling's error alone | what limits it |\n|---|---|---|---|---|---|---|");
     let ceiling = LoopCeiling::new([SENSOR_NOISE.0, SENSOR_NOISE.1], EQ21_OMEGA_N);
-    for (p, chain, group, var, pred, limit, ceiling_chain) in CHAINS {
+    for row in &CHAINS {
+        let Chain {
+            predictor: p,
+            input: chain,
+            group,
+            variant: var,
+            cases: pred,
+            limit,
+            ceiling: ceiling_chain,
+        } = *row;
         let Some(r) = best(results, group, var, pred) else {
             let why = refusal(results, group, var)
                 .map(|e| {
